@@ -1,0 +1,33 @@
+# The two commands of the README's quick start: `make run` and `make test`.
+# Each creates .venv when it is missing and (re)installs the project into it
+# whenever pyproject.toml changes.
+
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+# Offscreen rendering on the CPU: EGL through Mesa (see README, "System packages").
+export MUJOCO_GL ?= egl
+
+.PHONY: run test test-fast clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	touch $(STAMP)
+
+## run: play the default headless match and write its outputs under runs/default
+run: $(STAMP)
+	$(BIN)/switchsim run --out runs/default
+
+## test: the whole test suite, slow tests included
+test: $(STAMP)
+	$(BIN)/python -m pytest -q -m "slow or not slow"
+
+## test-fast: the suite without the tests marked slow
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not slow"
+
+clean:
+	rm -rf $(VENV) runs .pytest_cache

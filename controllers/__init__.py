@@ -1,0 +1,1 @@
+"""What moves one robot: gait, walk, skills and the per-robot player loop."""

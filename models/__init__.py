@@ -1,0 +1,1 @@
+"""Robot models: MJCF files and their name constants."""

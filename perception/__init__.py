@@ -1,0 +1,1 @@
+"""The colour-blob ball detector and the step from pixels to a ball estimate. Imports no MuJoCo."""

@@ -1,0 +1,1 @@
+"""Offscreen cameras, video writing, overlays and plots."""

@@ -1,0 +1,1 @@
+"""switchsim: the application — configuration, match loop and referee, scenarios, experiments, command line."""

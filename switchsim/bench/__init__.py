@@ -1,0 +1,1 @@
+"""Benchmarks behind `switchsim bench …`: each measures and prints; none asserts."""
