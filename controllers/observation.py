@@ -1,0 +1,78 @@
+"""What a brain is given each control tick, and what it gives back.
+
+A brain sees only what a real ERS-7 would have: its own camera image (or, at
+the cheaper perception levels, a ball percept standing in for it), its own
+pose with noise, its joint readings and IMU, and the radio messages it
+received. Never the simulator's ball.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+
+@dataclasses.dataclass
+class BallPercept:
+    """A ball measurement handed to the brain instead of an image (`oracle` and `global` levels).
+
+    Attributes:
+      xy: the ball's centre in the team frame, metres.
+      confidence: 0–1.
+    """
+
+    xy: tuple[float, float]
+    confidence: float = 1.0
+
+
+@dataclasses.dataclass
+class Observation:
+    """One control tick's inputs to a brain.
+
+    Attributes:
+      t: game time, seconds.
+      pose: own (x, y, heading) in the team frame, with self-localisation noise.
+      trunk_height: trunk centre above the carpet, metres (from leg kinematics on the real robot).
+      trunk_roll, trunk_pitch: trunk attitude from the IMU, radians.
+      joints: the 15 actuated joints' readings, radians, in `models.ers7.constants.JOINTS` order.
+      image: a new head-camera frame (H, W, 3) uint8, or None when no frame is due
+        (and always None below the `camera` level).
+      ball_percept: at the `oracle`/`global` levels, the ball when perceived this
+        tick; None otherwise.
+      messages: radio messages received since the last tick, decoded
+        (`coordination.messages.CoordinationMessage`; the radio drops and counts corrupt ones).
+      penalised: the referee has taken this robot off the field.
+    """
+
+    t: float
+    pose: tuple[float, float, float]
+    trunk_height: float
+    trunk_roll: float
+    trunk_pitch: float
+    joints: np.ndarray
+    image: np.ndarray | None = None
+    ball_percept: BallPercept | None = None
+    messages: list = dataclasses.field(default_factory=list)
+    penalised: bool = False
+
+
+@dataclasses.dataclass
+class Action:
+    """A brain's outputs for one tick.
+
+    Attributes:
+      ctrl: the 15 position-servo targets, radians, in actuator order.
+      message: bytes to broadcast now, or None.
+      role: the role this robot believes it holds (`coordination.roles.Role`), or None.
+      target: the pose its role asks for (team frame), or None.
+      ball: its current ball estimate (team frame) or None when lost.
+      fallen: it knows it is down (trunk tilted past 60°).
+    """
+
+    ctrl: np.ndarray
+    message: bytes | None = None
+    role: object = None
+    target: tuple[float, float, float] | None = None
+    ball: tuple[float, float] | None = None
+    fallen: bool = False

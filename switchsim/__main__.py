@@ -1,0 +1,5 @@
+import sys
+
+from switchsim.cli import main
+
+sys.exit(main())

@@ -1,0 +1,239 @@
+"""Configuration: frozen dataclasses with defaults, loaded from TOML and validated.
+
+A configuration file has one table per section; every key is optional and an
+unknown one is an error (a typo must not silently fall back to a default):
+
+    [match]
+    minutes = 3.0
+    seed = 0
+    team_size = 4
+    opponents = "none"
+
+    [radio]
+    loss = 0.1
+
+Command-line flags override the file (`switchsim run --help`). Every value is
+checked when the configuration is built; a bad one raises `ConfigError`, whose
+message names the key, the value and what would be accepted.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import pathlib
+import sys
+import types
+import typing
+from typing import Any, Mapping
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+from coordination.config import CoordinationConfig, RadioConfig
+
+STRATEGIES = ("switch", "noswitch", "static", "optimal")
+OPPONENTS = ("none",) + STRATEGIES
+PERCEPTION_LEVELS = ("camera", "oracle", "global")
+RULES = ("paper", "league")
+TEAMS = ("blue", "red")
+
+
+class ConfigError(ValueError):
+    """A configuration value, key or file is wrong; the message says which and why."""
+
+
+def _check(condition: bool, message: str) -> None:
+    if not condition:
+        raise ConfigError(message)
+
+
+def _choice(name: str, value: str, options: tuple[str, ...]) -> None:
+    _check(value in options, f"{name}={value!r} is not one of {', '.join(options)}")
+
+
+def _positive(name: str, value: float) -> None:
+    _check(math.isfinite(value) and value > 0, f"{name}={value!r} must be a positive number")
+
+
+def _non_negative(name: str, value: float) -> None:
+    _check(math.isfinite(value) and value >= 0, f"{name}={value!r} must be zero or positive")
+
+
+@dataclasses.dataclass(frozen=True)
+class MatchConfig:
+    """What match to play.
+
+    Attributes:
+      minutes: game time to play, in minutes.
+      seed: seeds the match's one random generator: same seed, same match.
+      team_size: robots in the team under study (team `blue`), goalkeeper included; 1–4.
+      opponents: `none` (the paper's experiments) or the strategy of a full
+        opposing team `red` of the same size.
+      coordination: role allocation of team `blue`.
+      perception: `camera` (rendered images → detector), `oracle` (the true
+        ball when inside the camera's view cone, with noise) or `global` (a
+        perfect shared ball; no images).
+      rules: `paper` (ball back to the centre after a goal, penalties only
+        counted) or `league` (kick-off after a goal, penalties applied).
+      camera_hz: head-camera frame rate, frames per second.
+      control_hz: rate of the brains and the gait, per second (the ERS-7's
+        motion frames run at 125 Hz).
+      physics_dt: physics time step, seconds.
+      pose_noise_xy: standard deviation of each robot's own-position noise, metres.
+      pose_noise_heading: standard deviation of its heading noise, radians.
+      trace_hz: rate of the time series in trace.npz, per second.
+    """
+
+    minutes: float = 3.0
+    seed: int = 0
+    team_size: int = 4
+    opponents: str = "none"
+    coordination: str = "switch"
+    perception: str = "camera"
+    rules: str = "paper"
+    camera_hz: float = 30.0
+    control_hz: float = 125.0
+    physics_dt: float = 0.002
+    pose_noise_xy: float = 0.02
+    pose_noise_heading: float = 0.02
+    trace_hz: float = 10.0
+
+    def __post_init__(self):
+        _positive("match.minutes", self.minutes)
+        _check(isinstance(self.seed, int) and self.seed >= 0,
+               f"match.seed={self.seed!r} must be a non-negative integer")
+        _check(isinstance(self.team_size, int) and 1 <= self.team_size <= 4,
+               f"match.team_size={self.team_size!r} must be an integer from 1 to 4")
+        _choice("match.opponents", self.opponents, OPPONENTS)
+        _choice("match.coordination", self.coordination, STRATEGIES)
+        _choice("match.perception", self.perception, PERCEPTION_LEVELS)
+        _choice("match.rules", self.rules, RULES)
+        _positive("match.physics_dt", self.physics_dt)
+        _check(self.physics_dt <= 0.01, f"match.physics_dt={self.physics_dt!r} s is too coarse for "
+               "walking robots (at most 0.01)")
+        _positive("match.control_hz", self.control_hz)
+        _check(self.control_hz * self.physics_dt <= 1.0 + 1e-9,
+               f"match.control_hz={self.control_hz!r} exceeds the physics rate 1/physics_dt="
+               f"{1 / self.physics_dt:g}")
+        _positive("match.camera_hz", self.camera_hz)
+        _check(self.camera_hz <= self.control_hz,
+               f"match.camera_hz={self.camera_hz!r} exceeds match.control_hz={self.control_hz!r}")
+        _non_negative("match.pose_noise_xy", self.pose_noise_xy)
+        _non_negative("match.pose_noise_heading", self.pose_noise_heading)
+        _positive("match.trace_hz", self.trace_hz)
+
+    @property
+    def duration_s(self) -> float:
+        return self.minutes * 60.0
+
+    @property
+    def control_every(self) -> int:
+        """Physics steps per control tick."""
+        return max(1, round(1.0 / (self.control_hz * self.physics_dt)))
+
+
+@dataclasses.dataclass(frozen=True)
+class Config:
+    """A whole run: the match, the radio, and the coordination of each team."""
+
+    match: MatchConfig = MatchConfig()
+    radio: RadioConfig = RadioConfig()
+    coordination: CoordinationConfig = CoordinationConfig()
+
+    def replace(self, **sections: Mapping[str, Any]) -> "Config":
+        """A copy with some keys of some sections changed, validated: `cfg.replace(match={"seed": 3})`."""
+        changes = {}
+        for section, values in sections.items():
+            _check(section in _SECTIONS, f"unknown section [{section}]; sections are {', '.join(_SECTIONS)}")
+            current = getattr(self, section)
+            changes[section] = _build(type(current), {**_as_dict(current), **dict(values)}, section)
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, dict[str, Any]]:
+        return {name: _as_dict(getattr(self, name)) for name in _SECTIONS}
+
+
+_SECTIONS = tuple(f.name for f in dataclasses.fields(Config))
+
+
+def _as_dict(section) -> dict[str, Any]:
+    return {f.name: getattr(section, f.name) for f in dataclasses.fields(section)}
+
+
+def _coerce(key: str, value: Any, annotation: Any) -> Any:
+    """Check a TOML value against a field's type; ints are accepted where floats are expected."""
+    if isinstance(annotation, str):  # `from __future__ import annotations`
+        annotation = {"float": float, "int": int, "str": str, "bool": bool}.get(annotation, annotation)
+    origin = typing.get_origin(annotation)
+    if origin in (typing.Union, types.UnionType):
+        options = typing.get_args(annotation)
+        for option in options:
+            try:
+                return _coerce(key, value, option)
+            except ConfigError:
+                pass
+        raise ConfigError(f"{key}={value!r} has the wrong type")
+    if annotation is type(None):
+        _check(value is None, f"{key}={value!r} must be empty")
+        return value
+    if annotation is bool:
+        _check(isinstance(value, bool), f"{key}={value!r} must be true or false")
+        return value
+    if annotation is int:
+        _check(isinstance(value, int) and not isinstance(value, bool), f"{key}={value!r} must be an integer")
+        return value
+    if annotation is float:
+        _check(isinstance(value, (int, float)) and not isinstance(value, bool), f"{key}={value!r} must be a number")
+        return float(value)
+    if annotation is str:
+        _check(isinstance(value, str), f"{key}={value!r} must be a string")
+        return value
+    return value  # Other types (tuples…) are left to the dataclass's own validation.
+
+
+def _build(cls, values: Mapping[str, Any], section: str):
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(values) - set(fields))
+    _check(not unknown, f"unknown key(s) in [{section}]: {', '.join(unknown)}; "
+           f"known keys are {', '.join(fields)}")
+    hints = typing.get_type_hints(cls)
+    kwargs = {k: _coerce(f"{section}.{k}", v, hints.get(k, fields[k].type)) for k, v in values.items()}
+    try:
+        return cls(**kwargs)
+    except ConfigError:
+        raise
+    except (ValueError, TypeError) as e:
+        raise ConfigError(f"[{section}]: {e}") from None
+
+
+def from_dict(values: Mapping[str, Any]) -> Config:
+    """A `Config` from nested dictionaries (as TOML parses them), validated."""
+    unknown = sorted(set(values) - set(_SECTIONS))
+    _check(not unknown, f"unknown section(s): {', '.join(f'[{u}]' for u in unknown)}; "
+           f"sections are {', '.join(f'[{s}]' for s in _SECTIONS)}")
+    sections = {}
+    for name in _SECTIONS:
+        table = values.get(name, {})
+        _check(isinstance(table, Mapping), f"[{name}] must be a table, got {table!r}")
+        sections[name] = _build(type(getattr(Config(), name)), table, name)
+    return Config(**sections)
+
+
+def load(path: str | pathlib.Path) -> Config:
+    """Read and validate a TOML configuration file."""
+    path = pathlib.Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise ConfigError(f"cannot read configuration file {str(path)!r}: {e.strerror}") from None
+    try:
+        values = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"configuration file {str(path)!r} is not valid TOML: {e}") from None
+    try:
+        return from_dict(values)
+    except ConfigError as e:
+        raise ConfigError(f"{path}: {e}") from None

@@ -1,0 +1,360 @@
+"""One match: the world, every robot's brain, the radio and the referee, stepped in game time.
+
+`run(config, out_dir)` is the function to call from Python; `switchsim run`
+is its command-line face. Game time never depends on wall time: the same
+configuration and seed give the same match, bit for bit.
+
+Rates (DESIGN.md §2): physics every `physics_dt`; brains, gait and referee
+every control tick (`control_hz`); head cameras when a frame is due
+(`camera_hz`); radio rounds at the coordination's message rate.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import platform
+import time
+from typing import Any, Callable
+
+import mujoco
+import numpy as np
+
+from arena import composer
+from arena.dimensions import BALL_RADIUS, DEFAULT_FIELD, world_to_team
+from controllers import brain as brain_lib
+from controllers.observation import Observation
+from coordination.radio import Radio
+from coordination.roles import Role
+from switchsim import outputs, referee as referee_lib, sensing, stats as stats_lib
+from switchsim.config import Config
+
+FALL_TILT = math.radians(60.0)  # A trunk tilted past this is fallen (issue: falls).
+
+
+class SimulationError(RuntimeError):
+    """The physics became unstable (a MuJoCo warning or a non-finite state)."""
+
+
+@dataclasses.dataclass
+class _Trace:
+    """Time series kept at `trace_hz` for trace.npz."""
+
+    t: list = dataclasses.field(default_factory=list)
+    qpos: list = dataclasses.field(default_factory=list)
+    ball: list = dataclasses.field(default_factory=list)
+    poses: list = dataclasses.field(default_factory=list)
+    roles: list = dataclasses.field(default_factory=list)
+    targets: list = dataclasses.field(default_factory=list)
+    ball_estimates: list = dataclasses.field(default_factory=list)
+    score: list = dataclasses.field(default_factory=list)
+
+    def arrays(self, robot_names: list[str]) -> dict[str, np.ndarray]:
+        return {
+            "t": np.asarray(self.t, dtype=float),
+            "qpos": np.asarray(self.qpos, dtype=float),
+            "ball": np.asarray(self.ball, dtype=float).reshape(-1, 3),
+            "poses": np.asarray(self.poses, dtype=float).reshape(-1, len(robot_names), 3),
+            "roles": np.asarray(self.roles, dtype=np.int8).reshape(-1, len(robot_names)),
+            "targets": np.asarray(self.targets, dtype=float).reshape(-1, len(robot_names), 3),
+            "ball_estimates": np.asarray(self.ball_estimates, dtype=float).reshape(-1, len(robot_names), 2),
+            "score": np.asarray(self.score, dtype=int).reshape(-1, 2),
+            "robots": np.asarray(robot_names),
+        }
+
+
+class Match:
+    """A match ready to play. Build it, optionally script it, then `play()`.
+
+    Args:
+      config: the whole configuration (validated).
+      events: where events go (an `outputs.EventLog`); a fresh in-memory one if None.
+      dump_camera: folder for sample head-camera frames (camera level only), or None.
+    """
+
+    def __init__(self, config: Config, events: outputs.EventLog | None = None, dump_camera=None):
+        self.config = config
+        mc = config.match
+        self.rng = np.random.default_rng(mc.seed)  # The match's one random generator.
+        self.dims = DEFAULT_FIELD
+        n_red = mc.team_size if mc.opponents != "none" else 0
+        self.world = composer.compose(blue=mc.team_size, red=n_red, dims=self.dims)
+        self.model = self.world.model
+        self.model.opt.timestep = mc.physics_dt
+        self.data = mujoco.MjData(self.model)
+        slots = [(s.team, s.player) for s in self.world.robots]
+        self.robots = [self.world.indices[s] for s in self.world.robots]
+        self._pos = {s: i for i, s in enumerate(self.world.robots)}
+        self.names = [stats_lib.robot_name(r) for r in self.robots]
+        self.events = events or outputs.EventLog()
+        self.radio = Radio(config.radio, self.rng)
+        strategies = {"blue": mc.coordination, "red": mc.opponents}
+        self.brains = []
+        for r in self.robots:
+            self.radio.join(r.slot.team, r.slot.player)
+            coordination = config.coordination.replace(strategy=strategies[r.slot.team])
+            team_size = sum(1 for x in self.robots if x.slot.team == r.slot.team)
+            self.brains.append(brain_lib.Brain(r.slot.team, r.slot.player, team_size, coordination,
+                                               perception=mc.perception, dims=self.dims))
+        self.sensors = sensing.Sensing(self.model, self.robots, mc, self.dims, self.rng, dump_camera)
+        self.referee = referee_lib.Referee(self.dims, slots, mc.rules)
+        self.stats = stats_lib.MatchStats(self.model, self.robots, self.dims)
+        self.stats.attach_events(self.events)
+        self.trace = _Trace()
+        self.score = {"blue": 0, "red": 0}
+        self.dead: set[int] = set()  # Killed by a scenario: no brain, no messages.
+        self.held: dict[int, np.ndarray] = {}  # Scenario "hold": trunk pose fixed (qpos[0:7]).
+        self.actions: list = [None] * len(self.robots)
+        self._next_trace = 0.0
+        self._tick = 0
+        self.kickoff()
+
+    # --- Referee's teleports (the only ones, besides a scenario's hold) ------------------------
+
+    def place_ball(self, x: float, y: float) -> None:
+        """Referee: put the ball at rest at (x, y) on the carpet (world frame)."""
+        self.world.place_ball(self.data, x, y)
+
+    def place_robot(self, i: int, x: float, y: float, heading: float) -> None:
+        """Referee: stand robot i at (x, y, heading) (world frame) in its home posture, at rest."""
+        self.world.place_robot(self.data, self.robots[i].slot, (x, y, heading))
+        self.brains[i].reset()
+
+    def kickoff(self) -> None:
+        """Referee: every robot to its kick-off pose and the ball to the centre spot."""
+        for team in ("blue", "red"):
+            members = [r for r in self.robots if r.slot.team == team]
+            if not members:
+                continue
+            poses = composer.kickoff_poses(team, len(members), self.dims)
+            for r, pose in zip(members, poses):
+                self.place_robot(self._pos[r.slot], *pose)
+        self.place_ball(0.0, 0.0)
+        mujoco.mj_forward(self.model, self.data)
+        self.stats.on_kickoff(self.data.time)
+        self.events.add(self.data.time, "kickoff")
+
+    # --- The loop -------------------------------------------------------------------------------
+
+    def tick(self) -> None:
+        """One control tick: sense, think, act for every robot; referee; then physics to the next tick."""
+        data, mc = self.data, self.config.match
+        t = data.time
+        percepts = self.sensors.sense(data, t, self.brains)
+        for i, (r, brain) in enumerate(zip(self.robots, self.brains)):
+            if i in self.dead:
+                continue
+            obs = percepts[i]
+            obs.messages = self.radio.receive(r.slot.team, r.slot.player, t)
+            obs.penalised = self.referee.is_penalised(i, t)
+            action = brain.step(obs)
+            self.actions[i] = action
+            data.ctrl[r.ctrl] = action.ctrl
+            if action.message is not None and not obs.penalised:
+                self.radio.send_bytes(action.message, r.slot.team, r.slot.player, t)
+        self._referee(t)
+        self.stats.on_tick(data, t, self.actions, self.sensors.last_fallen)
+        if t >= self._next_trace - 1e-9:
+            self._record(t)
+            self._next_trace += 1.0 / mc.trace_hz
+        for _ in range(mc.control_every):
+            mujoco.mj_step(self.model, data)
+            for i, pose in self.held.items():
+                # Scenario "hold" (the paper's robots held in boxes): the trunk stays put, the legs move.
+                a, v = self.robots[i].root_qpos, self.robots[i].root_qvel
+                data.qpos[a:a + 7] = pose
+                data.qvel[v:v + 6] = 0
+        self._check_stable()
+        self._tick += 1
+
+    def _referee(self, t: float) -> None:
+        data = self.data
+        trunk_xy = data.xpos[[r.trunk_body_id for r in self.robots], :2]
+        trunk_vel = np.array([data.qvel[r.root_qvel:r.root_qvel + 2] for r in self.robots]).reshape(-1, 2)
+        robot_contacts, ball_contacts = self.stats.contacts(data)
+        ball = data.qpos[self.world.ball_qpos:self.world.ball_qpos + 3]
+        for d in self.referee.observe(t, ball.copy(), trunk_xy, trunk_vel, self.sensors.last_fallen,
+                                      robot_contacts, ball_contacts):
+            self.events.add(t, d.kind, **d.fields)
+            if d.kind == "goal":
+                self.score[d.fields["team"]] += 1
+                self.stats.on_goal(t, d.fields["team"])
+                if self.config.match.rules == "league":
+                    self.kickoff()
+                else:
+                    self.place_ball(0.0, 0.0)
+                    self.stats.on_kickoff(t)
+                    self.events.add(t, "ball_to_centre")
+            elif d.kind == "ball_out":
+                self.place_ball(*d.fields["restart"])
+                self.stats.on_restart(t)
+            elif d.kind == "penalty" and d.fields["applied"]:
+                i = self.names.index(d.fields["robot"])
+                self.place_robot(i, *referee_lib.off_field_position(i, self.dims))
+            elif d.kind == "unpenalise":
+                i = self.names.index(d.fields["robot"])
+                r = self.robots[i]
+                self.place_robot(i, *referee_lib.return_position(r.slot.team, r.slot.player, self.dims))
+            elif d.kind == "stand_up":
+                i = self.names.index(d.fields["robot"])
+                x, y = data.xpos[self.robots[i].trunk_body_id, :2]
+                heading = self.sensors.true_pose(data, i)[2]
+                self.place_robot(i, float(x), float(y), heading)
+
+    def _record(self, t: float) -> None:
+        data = self.data
+        self.trace.t.append(t)
+        self.trace.qpos.append(data.qpos.copy())
+        self.trace.ball.append(data.qpos[self.world.ball_qpos:self.world.ball_qpos + 3].copy())
+        self.trace.poses.append([self.sensors.true_pose(data, i) for i in range(len(self.robots))])
+        roles, targets, balls = [], [], []
+        for r, a in zip(self.robots, self.actions):
+            roles.append(int(a.role) if a is not None and a.role is not None else 0)
+            tgt = a.target if a is not None and a.target is not None else (math.nan,) * 3
+            targets.append(world_to_team(r.slot.team, *tgt) if a is not None and a.target is not None else tgt)
+            b = a.ball if a is not None and a.ball is not None else (math.nan, math.nan)
+            balls.append(world_to_team(r.slot.team, *b) if a is not None and a.ball is not None else b)
+        self.trace.roles.append(roles)
+        self.trace.targets.append(targets)
+        self.trace.ball_estimates.append(balls)
+        self.trace.score.append((self.score["blue"], self.score["red"]))
+
+    def _check_stable(self) -> None:
+        data = self.data
+        bad = [mujoco.mjtWarning(i).name for i in range(len(data.warning)) if data.warning[i].number > 0]
+        bad = [w for w in bad if w not in ("mjWARN_CONTACTFULL", "mjWARN_CNSTRFULL")] or bad
+        if bad or not np.all(np.isfinite(data.qpos)):
+            raise SimulationError(
+                f"unstable simulation at t={data.time:.3f} s: "
+                + (", ".join(bad) if bad else "non-finite state (NaN/inf in qpos)")
+                + "; try a smaller match.physics_dt")
+
+    # --- A whole match ----------------------------------------------------------------------
+
+    def play(self, duration_s: float | None = None, progress: bool = False,
+             on_tick: Callable[["Match"], None] | None = None) -> None:
+        """Play for `duration_s` game seconds (default: the configured length)."""
+        duration_s = self.config.match.duration_s if duration_s is None else duration_s
+        dt_tick = self.config.match.control_every * self.model.opt.timestep
+        n_ticks = int(round(duration_s / dt_tick))
+        bar = None
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=round(duration_s), unit="game s", desc="match", leave=False,
+                       bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} game s [{elapsed}<{remaining}]")
+        shown = 0
+        for k in range(n_ticks):
+            if on_tick is not None:
+                on_tick(self)
+            self.tick()
+            if bar is not None and int(self.data.time) > shown:
+                bar.update(int(self.data.time) - shown)
+                shown = int(self.data.time)
+        if bar is not None:
+            bar.close()
+
+    def summary(self) -> dict[str, Any]:
+        """The figures of the match so far (the `summary.json` body, without run metadata)."""
+        fig = self.stats.figures(self.data.time, self.events, self.names, self.radio, self.referee)
+        fig["goals"] = dict(self.score)
+        return fig
+
+
+def _versions() -> dict[str, str]:
+    import dm_control  # noqa: F401 - recorded for reproducibility
+    import cv2
+    import switchsim
+
+    from importlib import metadata
+
+    def version(dist: str) -> str:
+        try:
+            return metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            return "unknown"
+
+    return {"switchsim": version("switchsim"), "mujoco": mujoco.__version__, "numpy": np.__version__,
+            "opencv": cv2.__version__, "dm_control": version("dm-control"),
+            "python": platform.python_version()}
+
+
+def run(config: Config, out_dir=None, progress: bool = False, dump_camera=None,
+        scenario=None) -> dict[str, Any]:
+    """Play one match and return its summary; with `out_dir`, also write its outputs there.
+
+    The summary is a JSON-ready dictionary: `complete` (False when the match
+    stopped early, with `error` saying why), `config`, `versions`, the figures
+    (goals, role switches, messages, falls, …), `wall_time_s` and
+    `real_time_factor`. A scenario (`switchsim.scenario.Scenario`) scripts
+    actions at given times.
+    """
+    path = outputs.prepare_out_dir(out_dir) if out_dir is not None else None
+    events = outputs.EventLog(path)
+    start = time.perf_counter()
+    error = None
+    match = None
+    try:
+        match = Match(config, events, dump_camera=dump_camera)
+        if scenario is not None:
+            scenario.play(match, progress=progress)
+        else:
+            match.play(progress=progress)
+    except SimulationError as e:
+        error = str(e)
+        if match is not None:
+            events.add(match.data.time, "unstable", message=error)
+    finally:
+        events.close()
+    wall = time.perf_counter() - start
+    summary: dict[str, Any] = {"complete": error is None}
+    if error is not None:
+        summary["error"] = error
+    summary["config"] = config.to_dict()
+    summary["versions"] = _versions()
+    if match is not None:
+        summary.update(match.summary())
+        game = float(match.data.time)
+        summary["game_time_s"] = round(game, 3)
+        summary["wall_time_s"] = round(wall, 3)
+        summary["real_time_factor"] = round(game / wall, 3) if wall > 0 else None
+        if path is not None:
+            outputs.write_trace(path / outputs.TRACE, match.trace.arrays(match.names))
+    if path is not None:
+        outputs.write_json_atomic(path / outputs.SUMMARY, summary)
+    return summary
+
+
+def format_summary(summary: dict[str, Any], out_dir=None) -> str:
+    """A one-screen report of a summary."""
+    lines = []
+    status = "complete" if summary.get("complete") else f"INCOMPLETE: {summary.get('error')}"
+    m = summary["config"]["match"]
+    lines.append(f"switchsim match — {m['minutes']:g} min, seed {m['seed']}, blue {m['team_size']} "
+                 f"({m['coordination']}), opponents {m['opponents']}, perception {m['perception']}, "
+                 f"rules {m['rules']}: {status}")
+    g = summary.get("goals", {})
+    lines.append(f"  goals              blue {g.get('blue', 0)}  red {g.get('red', 0)}")
+    for key, label in (("goal_times", "goal times (s)"), ("role_switches", "role switches"),
+                       ("seconds_no_striker", "s with no striker"),
+                       ("seconds_multiple_strikers", "s with >1 striker"),
+                       ("time_to_first_touch_s", "first touch (s)"), ("falls", "falls"),
+                       ("penalties", "penalties"), ("messages", "messages"),
+                       ("detections", "detections")):
+        if key in summary:
+            lines.append(f"  {label:<19}{_compact(summary[key])}")
+    if "wall_time_s" in summary:
+        lines.append(f"  wall time          {summary['wall_time_s']:.1f} s "
+                     f"({summary['real_time_factor']:.2f}x real time)")
+    if out_dir is not None:
+        lines.append(f"  outputs            {out_dir}/summary.json, events.jsonl, trace.npz")
+    return "\n".join(lines)
+
+
+def _compact(value: Any) -> str:
+    if isinstance(value, dict):
+        return ", ".join(f"{k} {_compact(v)}" for k, v in value.items())
+    if isinstance(value, float):
+        return f"{value:.2f}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_compact(v) for v in value[:12]) + (", …" if len(value) > 12 else "") + "]"
+    return str(value)

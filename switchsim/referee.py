@@ -1,0 +1,222 @@
+"""The referee: goals, ball out, penalties and fallen robots.
+
+The referee reads the simulator's truth (it is the only one that may) once per
+control tick and returns its `Decision`s; the match applies them. Its only
+physical powers are the named teleports of the rules: placing the ball, and
+placing a penalised or long-fallen robot.
+
+Rules (DESIGN.md §4; the 2006–2007 Four-Legged League, simplified):
+- Goal: the whole ball over the goal line, between the posts, under the bar.
+  Under `paper` rules the ball goes back to the centre and play goes on (the
+  paper's experiments); under `league` rules both teams are placed for a
+  kick-off.
+- Ball out over a side or end line (not a goal): the ball returns 0.5 m inside
+  the line, then 1 m toward the own goal of the team that touched it last.
+- Penalties, detected under both rule sets, applied (30 s off the field) only
+  under `league` rules, so `paper` runs can tell "if the pushing rule would be
+  applied" (the paper's words):
+  * illegal defender: a field player's trunk centre inside its own penalty area;
+  * pushing: two robots in contact for more than 3 s while one drives into
+    the other;
+  * ball holding: one robot in contact with the ball for more than 3 s.
+- A robot fallen for more than 10 s is stood up by the referee where it lies.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+
+from arena.dimensions import BALL_RADIUS, FieldDimensions, TEAM_SIGN
+from arena.goals import goal_scored
+
+PENALTY_DURATION = 30.0  # Seconds off the field.
+PUSHING_TIME = 3.0  # Seconds of continuous driving contact before a pushing call.
+BALL_HOLDING_TIME = 3.0  # Seconds of continuous ball contact before a holding call.
+FALLEN_STAND_UP_TIME = 10.0  # Seconds fallen before the referee stands a robot up.
+OUT_INSIDE = 0.5  # Metres inside the line where an out ball returns.
+OUT_BACK = 1.0  # Metres toward the last toucher's own goal.
+PUSH_SPEED = 0.03  # m/s: closing speed along the line between two robots that counts as driving.
+CONTACT_GAP = 0.1  # Seconds: a contact broken for less than this still counts as continuous.
+
+
+@dataclasses.dataclass(frozen=True)
+class Decision:
+    """One call of the referee. `kind` is an event type; `fields` go into the event as they are."""
+
+    kind: str  # "goal", "ball_out", "penalty", "unpenalise", "stand_up"
+    fields: dict[str, Any]
+
+
+def ball_out_line(ball: np.ndarray, dims: FieldDimensions) -> str | None:
+    """Which line the whole ball is over ("side" or "end"), None while in play or in a goal."""
+    x, y = ball[0], ball[1]
+    if abs(y) > dims.half_width + BALL_RADIUS:
+        return "side"
+    if abs(x) > dims.half_length + BALL_RADIUS and abs(y) > dims.goal_width / 2 - BALL_RADIUS:
+        return "end"
+    return None
+
+
+def out_restart_position(ball: np.ndarray, last_touch: str | None, dims: FieldDimensions) -> tuple[float, float]:
+    """Where an out ball is put back: 0.5 m inside the line, then 1 m toward the last toucher's own goal."""
+    x = float(np.clip(ball[0], -dims.half_length + OUT_INSIDE, dims.half_length - OUT_INSIDE))
+    y = float(np.clip(ball[1], -dims.half_width + OUT_INSIDE, dims.half_width - OUT_INSIDE))
+    if last_touch is not None:
+        x -= TEAM_SIGN[last_touch] * OUT_BACK  # Own goal of blue is at -x, of red at +x.
+        x = float(np.clip(x, -dims.half_length + OUT_INSIDE, dims.half_length - OUT_INSIDE))
+    return x, y
+
+
+@dataclasses.dataclass
+class _Timer:
+    """Continuous-condition timer that tolerates gaps shorter than CONTACT_GAP."""
+
+    start: float = math.nan
+    last: float = -math.inf
+
+    def update(self, t: float, on: bool) -> float:
+        """Seconds the condition has held, 0 when it does not."""
+        if on:
+            if t - self.last > CONTACT_GAP:
+                self.start = t
+            self.last = t
+            return t - self.start
+        return 0.0 if t - self.last > CONTACT_GAP else t - self.start
+
+
+class Referee:
+    """Watches one match; `observe(...)` once a control tick returns the decisions.
+
+    Args:
+      dims: the field.
+      robots: (team, player) of every robot, in the match's robot order.
+      rules: "paper" or "league".
+    """
+
+    def __init__(self, dims: FieldDimensions, robots: list[tuple[str, int]], rules: str):
+        self.dims = dims
+        self.robots = robots
+        self.rules = rules
+        n = len(robots)
+        self.last_touch: str | None = None
+        self.last_touch_robot: int | None = None
+        self._push_timers = {(i, j): _Timer() for i in range(n) for j in range(i + 1, n)}
+        self._hold_timers = [_Timer() for _ in range(n)]
+        self._fallen_since = [math.nan] * n
+        self._illegal = [False] * n
+        self.penalised_until = [-math.inf] * n
+        self._pushing_called: set[tuple[int, int]] = set()
+        self.counts = {"illegal_defender": 0, "pushing": 0, "ball_holding": 0, "stand_up": 0}
+
+    def is_penalised(self, i: int, t: float) -> bool:
+        return t < self.penalised_until[i]
+
+    def observe(self, t: float, ball: np.ndarray, trunk_xy: np.ndarray, trunk_vel_xy: np.ndarray,
+                fallen: list[bool], robot_contacts: set[tuple[int, int]],
+                ball_contacts: set[int]) -> list[Decision]:
+        """The calls at game time `t`.
+
+        Args:
+          ball: ball centre (x, y, z), world frame.
+          trunk_xy: (n, 2) trunk centres; trunk_vel_xy: (n, 2) their velocities.
+          fallen: whether each robot is fallen now.
+          robot_contacts: pairs (i < j) of robots touching now.
+          ball_contacts: robots touching the ball now.
+        """
+        decisions: list[Decision] = []
+        if ball_contacts:
+            # With two touching at once, the one nearer the ball's centre counts.
+            i = min(ball_contacts, key=lambda k: float(np.hypot(*(trunk_xy[k] - ball[:2]))))
+            self.last_touch, self.last_touch_robot = self.robots[i][0], i
+
+        team = goal_scored(ball, self.dims)
+        if team is not None:
+            decisions.append(Decision("goal", {"team": team, "scorer": self._name(self.last_touch_robot)
+                                               if self.last_touch == team else None}))
+            return decisions
+        line = ball_out_line(ball, self.dims)
+        if line is not None:
+            x, y = out_restart_position(ball, self.last_touch, self.dims)
+            decisions.append(Decision("ball_out", {"line": line, "at": [round(float(ball[0]), 3),
+                                                                          round(float(ball[1]), 3)],
+                                                   "last_touch": self.last_touch, "restart": [x, y]}))
+
+        for i, (team_i, player) in enumerate(self.robots):
+            if self.is_penalised(i, t):
+                continue
+            if t >= self.penalised_until[i] > -math.inf:
+                self.penalised_until[i] = -math.inf
+                decisions.append(Decision("unpenalise", {"robot": self._name(i)}))
+            # Illegal defender: called once each time a field player enters its own area.
+            sign = TEAM_SIGN[team_i]
+            inside = player != 1 and self.dims.in_own_penalty_area(sign * trunk_xy[i, 0], sign * trunk_xy[i, 1])
+            if inside and not self._illegal[i]:
+                decisions.append(self._penalty(i, "illegal_defender", t))
+            self._illegal[i] = inside
+            # Ball holding.
+            if self._hold_timers[i].update(t, i in ball_contacts) > BALL_HOLDING_TIME:
+                decisions.append(self._penalty(i, "ball_holding", t))
+                self._hold_timers[i] = _Timer()
+            # Falls.
+            if fallen[i]:
+                if math.isnan(self._fallen_since[i]):
+                    self._fallen_since[i] = t
+                elif t - self._fallen_since[i] > FALLEN_STAND_UP_TIME:
+                    self._fallen_since[i] = math.nan
+                    self.counts["stand_up"] += 1
+                    decisions.append(Decision("stand_up", {"robot": self._name(i)}))
+            else:
+                self._fallen_since[i] = math.nan
+
+        for (i, j), timer in self._push_timers.items():
+            touching = (i, j) in robot_contacts
+            driving = -1
+            if touching:
+                d = trunk_xy[j] - trunk_xy[i]
+                d /= max(float(np.hypot(*d)), 1e-9)
+                vi, vj = float(trunk_vel_xy[i] @ d), float(-(trunk_vel_xy[j] @ d))
+                if max(vi, vj) > PUSH_SPEED:
+                    driving = i if vi >= vj else j
+            if timer.update(t, driving >= 0) > PUSHING_TIME and driving >= 0:
+                if not (self.is_penalised(i, t) or self.is_penalised(j, t)):
+                    decisions.append(self._penalty(driving, "pushing", t,
+                                                   pushed=self._name(j if driving == i else i),
+                                                   teammates=self.robots[i][0] == self.robots[j][0]))
+                self._push_timers[(i, j)] = _Timer()
+        return decisions
+
+    def _penalty(self, i: int, offence: str, t: float, **extra: Any) -> Decision:
+        self.counts[offence] += 1
+        applied = self.rules == "league"
+        if applied:
+            self.penalised_until[i] = t + PENALTY_DURATION
+        return Decision("penalty", {"robot": self._name(i), "offence": offence, "applied": applied,
+                                    "duration": PENALTY_DURATION if applied else 0.0, **extra})
+
+    def _name(self, i: int | None) -> str | None:
+        return None if i is None else f"{self.robots[i][0]}/{self.robots[i][1]}"
+
+    def robot_fallen_for(self, i: int, t: float) -> float:
+        s = self._fallen_since[i]
+        return 0.0 if math.isnan(s) else t - s
+
+
+def return_position(team: str, index_on_team: int, dims: FieldDimensions) -> tuple[float, float, float]:
+    """Where a penalised robot comes back: on the halfway line by a side line, facing into the field.
+
+    World frame. Robots alternate between the two side lines so two returning
+    robots do not land on each other.
+    """
+    side = 1.0 if index_on_team % 2 == 0 else -1.0
+    y = side * (dims.half_width - 0.15)
+    x = -TEAM_SIGN[team] * 0.3  # Just inside the own half.
+    return x, y, -side * math.pi / 2
+
+
+def off_field_position(robot_index: int, dims: FieldDimensions) -> tuple[float, float, float]:
+    """Where a penalised robot waits: beyond the far end of the carpet, out of play, one slot each."""
+    return (-dims.carpet_length / 2 + 0.3 + 0.35 * robot_index, dims.carpet_width / 2 + 0.6, 0.0)

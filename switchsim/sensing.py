@@ -1,0 +1,134 @@
+"""From the simulator's state to what each brain may see (an `Observation`).
+
+This is the boundary where truth becomes perception: own pose gets
+self-localisation noise; the head camera is rendered when a frame is due
+(`camera` level); at the `oracle` level the true ball is handed over only when
+it lies inside the camera's view cone, with noise; at the `global` level every
+robot gets the true ball (a perfect shared world model, no images). All
+randomness comes from the match's one generator.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from arena.dimensions import FieldDimensions, world_to_team
+from controllers.observation import BallPercept, Observation
+from models.ers7 import constants as c
+from switchsim.stats import robot_name
+
+FALL_TILT = math.radians(60.0)  # Trunk tilt past which a robot is fallen.
+ORACLE_NOISE_FRACTION = 0.05  # Oracle ball noise: standard deviation per metre of distance.
+ORACLE_MAX_RANGE = 4.0  # Metres: beyond this an oracle camera would not resolve the ball.
+
+
+class Sensing:
+    """Builds every robot's observation each control tick.
+
+    Args:
+      model: the compiled world.
+      robots: the robots' handles (`switchsim.robots.RobotHandle`).
+      match: the match configuration (perception level, rates, noise).
+      dims: the field.
+      rng: the match's random generator.
+      dump_camera: folder for sample head-camera frames, or None.
+    """
+
+    def __init__(self, model, robots, match, dims: FieldDimensions, rng: np.random.Generator,
+                 dump_camera=None):
+        self.model = model
+        self.robots = robots
+        self.level = match.perception
+        self.match = match
+        self.dims = dims
+        self.rng = rng
+        self.camera_period = 1.0 / match.camera_hz
+        self._next_frame = 0.0
+        self.last_fallen = [False] * len(robots)
+        self.last_images: list[np.ndarray | None] = [None] * len(robots)
+        self.frames_rendered = 0
+        self.render_seconds = 0.0
+        self._ball = model.body("ball").id
+        self._cameras = None
+        self._fovy = math.radians(c.CAMERA_FOVY_DEG) / 2
+        self._fovx = math.atan(math.tan(self._fovy) * c.CAMERA_WIDTH / c.CAMERA_HEIGHT)
+        self.dump = None
+        if self.level == "camera":
+            from render.head_cameras import HeadCameras
+
+            self._cameras = HeadCameras(model, [r.camera_id for r in robots], c.CAMERA_WIDTH, c.CAMERA_HEIGHT)
+            if dump_camera is not None:
+                from switchsim.camera_dump import CameraDump
+
+                self.dump = CameraDump(dump_camera, [robot_name(r) for r in robots])
+
+    def true_pose(self, data: mujoco.MjData, i: int) -> tuple[float, float, float]:
+        """Robot i's true planar pose (x, y, heading), world frame."""
+        r = self.robots[i]
+        x, y = data.xpos[r.trunk_body_id, 0], data.xpos[r.trunk_body_id, 1]
+        m = data.xmat[r.trunk_body_id]
+        return float(x), float(y), float(math.atan2(m[3], m[0]))
+
+    def sense(self, data: mujoco.MjData, t: float, brains) -> list[Observation]:
+        frame_due = self._cameras is not None and t >= self._next_frame - 1e-9
+        if frame_due:
+            self._next_frame += self.camera_period
+        ball_world = data.xpos[self._ball]
+        out = []
+        for i, r in enumerate(self.robots):
+            m = data.xmat[r.trunk_body_id]
+            tilt = math.acos(max(-1.0, min(1.0, m[8])))
+            self.last_fallen[i] = tilt > FALL_TILT
+            x, y, heading = self.true_pose(data, i)
+            nx = self.rng.normal(0.0, self.match.pose_noise_xy, 2) if self.match.pose_noise_xy > 0 else (0, 0)
+            nh = self.rng.normal(0.0, self.match.pose_noise_heading) if self.match.pose_noise_heading > 0 else 0
+            pose = world_to_team(r.slot.team, x + nx[0], y + nx[1], heading + nh)
+            # Roll and pitch (nose down positive) from the trunk's z axis, in its heading frame: the IMU's view.
+            zx, zy, zz = m[2], m[5], m[8]  # The trunk's z axis in the world (third column).
+            ch, sh = math.cos(heading), math.sin(heading)
+            pitch = math.atan2(zx * ch + zy * sh, zz)
+            roll = math.atan2(-(-zx * sh + zy * ch), zz)
+            obs = Observation(t=t, pose=pose, trunk_height=float(data.xpos[r.trunk_body_id, 2]),
+                              trunk_roll=roll, trunk_pitch=pitch,
+                              joints=data.qpos[r.joint_qpos].copy())
+            if self.level == "camera":
+                if frame_due:
+                    t0 = _now()
+                    obs.image = self._cameras.render(data, i)
+                    self.render_seconds += _now() - t0
+                    self.frames_rendered += 1
+                    self.last_images[i] = obs.image
+            elif self.level == "oracle":
+                obs.ball_percept = self._oracle(data, r, ball_world)
+            else:
+                obs.ball_percept = BallPercept(world_to_team(r.slot.team, float(ball_world[0]), float(ball_world[1])))
+            out.append(obs)
+        return out
+
+    def _oracle(self, data, r, ball_world) -> BallPercept | None:
+        """The true ball, with distance-proportional noise, when it is inside the camera's view cone."""
+        cam_pos = data.cam_xpos[r.camera_id]
+        cam_mat = data.cam_xmat[r.camera_id].reshape(3, 3)
+        rel = cam_mat.T @ (ball_world - cam_pos)  # Camera frame: looks along -z, y up.
+        depth = -rel[2]
+        if depth <= 0.05 or depth > ORACLE_MAX_RANGE:
+            return None
+        if abs(math.atan2(rel[0], depth)) > self._fovx or abs(math.atan2(rel[1], depth)) > self._fovy:
+            return None
+        dist = float(np.linalg.norm(ball_world[:2] - cam_pos[:2]))
+        noise = self.rng.normal(0.0, ORACLE_NOISE_FRACTION * max(dist, 0.2), 2)
+        x, y = ball_world[0] + noise[0], ball_world[1] + noise[1]
+        return BallPercept(world_to_team(r.slot.team, float(x), float(y)), confidence=1.0)
+
+    def close(self) -> None:
+        if self._cameras is not None:
+            self._cameras.close()
+
+
+def _now() -> float:
+    import time
+
+    return time.perf_counter()

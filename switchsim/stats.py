@@ -1,0 +1,209 @@
+"""The match's figures, accumulated tick by tick from the truth and from what the robots believe.
+
+Kept off the hot path: one vectorised pass over the contacts a tick and a few
+array operations; everything else is computed once, at the end, from counters.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from coordination.roles import Role
+
+
+def robot_name(r) -> str:
+    """A robot's name in events and summaries: "blue/2"."""
+    return r.slot.prefix.rstrip("/")
+
+
+class MatchStats:
+    """Accumulates the figures of `summary.json` (DESIGN.md §7; issues 4 and 6)."""
+
+    def __init__(self, model: mujoco.MjModel, robots, dims):
+        self.robots = robots
+        self.dims = dims
+        n = len(robots)
+        self._pos = {r.slot: i for i, r in enumerate(robots)}
+        # Owner of every geom: robot index, -1 for the world, -2 for the ball.
+        self.geom_owner = np.full(model.ngeom, -1, dtype=int)
+        for r in robots:
+            self.geom_owner[list(r.collision_geom_ids)] = self._pos[r.slot]
+        ball_body = model.body("ball").id
+        self.geom_owner[model.geom_bodyid == ball_body] = -2
+        self._ball_body = ball_body
+        self._team = np.array([r.slot.team for r in robots])
+        self.dt = 0.0
+        self._last_t = None
+        self.role_switches = {robot_name(r): 0 for r in robots}
+        self._last_role: list[Role | None] = [None] * n
+        self.no_striker_s = {"blue": 0.0, "red": 0.0}
+        self.multi_striker_s = {"blue": 0.0, "red": 0.0}
+        self.teammate_contact_s = {"blue": 0.0, "red": 0.0}
+        self.possession_s = {"blue": 0.0, "red": 0.0}
+        self.fall_count = {robot_name(r): 0 for r in robots}
+        self._was_fallen = [False] * n
+        self.goal_times: dict[str, list[float]] = {"blue": [], "red": []}
+        self._kickoff_t: float | None = None
+        self.first_touch: list[float] = []
+        self._spread_sum = {"blue": 0.0, "red": 0.0}
+        self._spread_n = {"blue": 0, "red": 0}
+        self.detections = 0
+        self.detection_errors: list[float] = []
+        self.frames = 0
+        # Defender path length and jerk: per team, the robot believing itself defender.
+        self._def_path = {"blue": 0.0, "red": 0.0}
+        self._def_prev: dict[str, Any] = {"blue": None, "red": None}
+        self._def_hist: dict[str, list] = {"blue": [], "red": []}
+        self._def_jerk_sum = {"blue": 0.0, "red": 0.0}
+        self._def_jerk_n = {"blue": 0, "red": 0}
+        self._contacts_cache = (set(), set())
+        self._events = None
+
+    # --- contacts -----------------------------------------------------------------------------
+
+    def contacts(self, data: mujoco.MjData) -> tuple[set[tuple[int, int]], set[int]]:
+        """Robot pairs in contact (i < j) and robots touching the ball, now."""
+        n = data.ncon
+        if n == 0:
+            self._contacts_cache = (set(), set())
+            return self._contacts_cache
+        g = data.contact.geom[:n]
+        owners = self.geom_owner[g]  # (n, 2)
+        a, b = owners[:, 0], owners[:, 1]
+        both = (a >= 0) & (b >= 0) & (a != b)
+        pairs = {(int(min(x, y)), int(max(x, y))) for x, y in zip(a[both], b[both])}
+        ball = set(int(x) for x in b[(a == -2) & (b >= 0)]) | set(int(x) for x in a[(b == -2) & (a >= 0)])
+        self._contacts_cache = (pairs, ball)
+        return self._contacts_cache
+
+    # --- per tick -----------------------------------------------------------------------------
+
+    def on_tick(self, data: mujoco.MjData, t: float, actions, fallen: list[bool]) -> None:
+        dt = 0.0 if self._last_t is None else t - self._last_t
+        self._last_t = t
+        pairs, ball_touch = self._contacts_cache
+        for team in ("blue", "red"):
+            members = [r for r in self.robots if r.slot.team == team]
+            if not members:
+                continue
+            strikers = sum(1 for r in members
+                           if actions[self._pos[r.slot]] is not None and actions[self._pos[r.slot]].role == Role.STRIKER)
+            if strikers == 0:
+                self.no_striker_s[team] += dt
+            elif strikers > 1:
+                self.multi_striker_s[team] += dt
+            if any(self._team[i] == team and self._team[j] == team for i, j in pairs):
+                self.teammate_contact_s[team] += dt
+            if any(self._team[i] == team for i in ball_touch):
+                self.possession_s[team] += dt
+            field = [r for r in members if r.slot.player != 1]
+            if len(field) >= 2:
+                xy = data.xpos[[r.trunk_body_id for r in field], :2]
+                d = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(-1))
+                k = len(field)
+                self._spread_sum[team] += float(d.sum() / (k * (k - 1)))
+                self._spread_n[team] += 1
+            self._defender(data, team, members, actions, dt)
+        if ball_touch and self._kickoff_t is not None:
+            self.first_touch.append(round(t - self._kickoff_t, 3))
+            self._kickoff_t = None
+        for i, r in enumerate(self.robots):
+            a = actions[i]
+            role = a.role if a is not None else None
+            if role is not None and self._last_role[i] is not None and role != self._last_role[i]:
+                self.role_switches[robot_name(r)] += 1
+                if self._events is not None:
+                    self._events.add(t, "role", robot=robot_name(r), old=self._last_role[i].name.lower(),
+                                     new=role.name.lower())
+            elif role is not None and self._last_role[i] is None and self._events is not None:
+                self._events.add(t, "role", robot=robot_name(r), old=None, new=role.name.lower())
+            if role is not None:
+                self._last_role[i] = role
+            if fallen[i] and not self._was_fallen[i]:
+                self.fall_count[robot_name(r)] += 1
+                if self._events is not None:
+                    self._events.add(t, "fall", robot=robot_name(r))
+            self._was_fallen[i] = fallen[i]
+
+    def _defender(self, data, team, members, actions, dt) -> None:
+        defenders = [r for r in members if actions[self._pos[r.slot]] is not None and actions[self._pos[r.slot]].role == Role.DEFENDER]
+        if len(defenders) != 1:
+            self._def_prev[team] = None
+            self._def_hist[team] = []
+            return
+        p = data.xpos[defenders[0].trunk_body_id, :2].copy()
+        prev = self._def_prev[team]
+        if prev is not None and prev[0] == self._pos[defenders[0].slot]:
+            self._def_path[team] += float(np.hypot(*(p - prev[1])))
+        self._def_prev[team] = (self._pos[defenders[0].slot], p)
+        hist = self._def_hist[team]
+        hist.append(p)
+        if len(hist) > 4:
+            hist.pop(0)
+        if len(hist) == 4 and dt > 0:
+            # Third finite difference of position: jerk, m/s³.
+            j = (hist[3] - 3 * hist[2] + 3 * hist[1] - hist[0]) / dt ** 3
+            self._def_jerk_sum[team] += float(np.hypot(*j))
+            self._def_jerk_n[team] += 1
+
+    # --- moments --------------------------------------------------------------------------------
+
+    def attach_events(self, events) -> None:
+        self._events = events
+
+    def on_kickoff(self, t: float) -> None:
+        self._kickoff_t = t
+
+    def on_restart(self, t: float) -> None:
+        self._kickoff_t = t
+
+    def on_goal(self, t: float, team: str) -> None:
+        self.goal_times[team].append(round(t, 3))
+
+    def on_detection(self, error: float | None) -> None:
+        self.detections += 1
+        if error is not None and math.isfinite(error):
+            self.detection_errors.append(error)
+
+    # --- the end --------------------------------------------------------------------------------
+
+    def figures(self, t: float, events, names, radio, referee) -> dict[str, Any]:
+        minutes = max(t, 1e-9) / 60.0
+        teams = [team for team in ("blue", "red") if any(r.slot.team == team for r in self.robots)]
+        counters = {team: radio.counters(team).as_dict() for team in teams}
+        errors = np.asarray(self.detection_errors)
+        switches = sum(self.role_switches.values())
+        penalties: dict[str, int] = {}
+        for e in events.of_type("penalty"):
+            penalties[e["offence"]] = penalties.get(e["offence"], 0) + 1
+        return {
+            "goal_times": {team: self.goal_times[team] for team in teams},
+            "time_to_first_touch_s": self.first_touch,
+            "possession_s": {team: round(self.possession_s[team], 2) for team in teams},
+            "role_switches": self.role_switches,
+            "role_switches_per_minute": round(switches / minutes, 3),
+            "seconds_no_striker": {team: round(self.no_striker_s[team], 2) for team in teams},
+            "seconds_multiple_strikers": {team: round(self.multi_striker_s[team], 2) for team in teams},
+            "teammate_contact_s": {team: round(self.teammate_contact_s[team], 2) for team in teams},
+            "pushing_calls": sum(1 for e in events.of_type("penalty") if e["offence"] == "pushing"),
+            "penalties": penalties,
+            "spread_m": {team: round(self._spread_sum[team] / self._spread_n[team], 3)
+                         if self._spread_n[team] else None for team in teams},
+            "defender_path_m": {team: round(self._def_path[team], 2) for team in teams},
+            "defender_mean_jerk": {team: round(self._def_jerk_sum[team] / self._def_jerk_n[team], 2)
+                                   if self._def_jerk_n[team] else None for team in teams},
+            "falls": self.fall_count,
+            "referee_stand_ups": referee.counts["stand_up"],
+            "ball_outs": len(events.of_type("ball_out")),
+            "messages": counters,
+            "detections": {
+                "frames": self.frames,
+                "detections": self.detections,
+                "median_error_m": round(float(np.median(errors)), 3) if errors.size else None,
+                "p90_error_m": round(float(np.percentile(errors, 90)), 3) if errors.size else None,
+            },
+        }
