@@ -1,0 +1,86 @@
+"""Configuration and command line: bad input is named and exits 2; nothing half-written is left as complete."""
+
+import json
+
+import pytest
+
+from switchsim import cli, config
+
+
+def test_defaults_are_valid():
+    cfg = config.Config()
+    assert cfg.match.coordination == "switch" and cfg.match.perception == "camera"
+    assert cfg.match.control_every == 4  # 125 Hz control on a 2 ms physics step.
+
+
+@pytest.mark.parametrize("section,key,value,fragment", [
+    ("match", "team_size", 5, "team_size=5"),
+    ("match", "minutes", -1.0, "minutes=-1.0"),
+    ("match", "perception", "xray", "'xray'"),
+    ("match", "opponents", "everyone", "'everyone'"),
+    ("match", "seed", "zero", "seed='zero'"),
+    ("radio", "loss", 1.5, "loss"),
+])
+def test_invalid_values_are_named(section, key, value, fragment):
+    with pytest.raises(config.ConfigError, match=None) as e:
+        config.Config().replace(**{section: {key: value}})
+    assert fragment in str(e.value)
+
+
+def test_unknown_keys_and_sections_are_errors(tmp_path):
+    p = tmp_path / "bad.toml"
+    p.write_text("[match]\nminuts = 3\n")
+    with pytest.raises(config.ConfigError, match="minuts"):
+        config.load(p)
+    p.write_text("[matchh]\nminutes = 3\n")
+    with pytest.raises(config.ConfigError, match="matchh"):
+        config.load(p)
+
+
+def test_malformed_toml_is_named(tmp_path):
+    p = tmp_path / "broken.toml"
+    p.write_text("[match\nminutes = ")
+    with pytest.raises(config.ConfigError, match="not valid TOML"):
+        config.load(p)
+    with pytest.raises(config.ConfigError, match="cannot read"):
+        config.load(tmp_path / "missing.toml")
+
+
+def test_toml_round_trip(tmp_path):
+    p = tmp_path / "ok.toml"
+    p.write_text('[match]\nminutes = 1\nseed = 4\nperception = "global"\n[radio]\nloss = 0.25\n')
+    cfg = config.load(p)
+    assert cfg.match.minutes == 1.0 and isinstance(cfg.match.minutes, float)
+    assert cfg.match.seed == 4 and cfg.radio.loss == 0.25
+
+
+@pytest.mark.parametrize("argv,fragment", [
+    (["run", "--team-size", "9"], "team_size=9"),
+    (["run", "--perception", "xray"], "xray"),
+    (["run", "--minutes", "abc"], "invalid float value"),
+    (["run", "--no-such-option"], "unrecognized arguments"),
+])
+def test_cli_bad_input_exits_2_and_writes_nothing(argv, fragment, tmp_path, capsys):
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as e:
+        cli.main(argv + ["--out", str(out)])
+    assert e.value.code == 2
+    assert fragment in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_cli_bad_config_file_exits_2(tmp_path, capsys):
+    p = tmp_path / "bad.toml"
+    p.write_text("[match]\nteam_size = 0\n")
+    with pytest.raises(SystemExit) as e:
+        cli.main(["run", "--config", str(p), "--out", str(tmp_path / "o")])
+    assert e.value.code == 2
+    assert "team_size=0" in capsys.readouterr().err
+
+
+def test_help_lists_commands(capsys):
+    with pytest.raises(SystemExit) as e:
+        cli.main(["--help"])
+    assert e.value.code == 0
+    text = capsys.readouterr().out
+    assert "run" in text and "bench" in text

@@ -1,0 +1,47 @@
+"""A short headless match writes its outputs, is deterministic, and its referee counts a goal."""
+
+import json
+
+import numpy as np
+import pytest
+
+from switchsim import config, match, outputs
+
+
+def _cfg(**m):
+    return config.Config().replace(match={"minutes": 0.05, "perception": "global", **m})
+
+
+def test_run_writes_the_three_outputs(tmp_path):
+    summary = match.run(_cfg(), out_dir=tmp_path)
+    assert summary["complete"] is True
+    on_disk = json.loads((tmp_path / outputs.SUMMARY).read_text())
+    assert on_disk["complete"] is True and on_disk["config"]["match"]["seed"] == 0
+    assert on_disk["versions"]["mujoco"]
+    events = [json.loads(line) for line in (tmp_path / outputs.EVENTS).read_text().splitlines()]
+    assert events[0]["type"] == "kickoff" and all("t" in e for e in events)
+    trace = np.load(tmp_path / outputs.TRACE)
+    assert trace["qpos"].shape[0] == trace["t"].shape[0] > 0
+    assert trace["poses"].shape[1:] == (4, 3)
+    assert summary["real_time_factor"] > 0
+
+
+def test_same_seed_same_match():
+    a = match.Match(_cfg(seed=3))
+    b = match.Match(_cfg(seed=3))
+    a.play(1.0)
+    b.play(1.0)
+    assert np.array_equal(a.data.qpos, b.data.qpos)
+
+
+def test_ball_rolled_into_goal_is_counted():
+    m = match.Match(_cfg())
+    # The test rolls the ball (a referee-style placement with a velocity) at the yellow goal.
+    m.place_ball(2.3, 0.0)
+    m.data.qvel[m.world.ball_qvel] = 2.0
+    m.play(2.0)
+    assert m.score["blue"] == 1
+    goals = m.events.of_type("goal")
+    assert goals and goals[0]["team"] == "blue"
+    # Paper rules: the ball went back to the centre.
+    assert np.hypot(*m.world.ball_position(m.data)[:2]) < 0.3
