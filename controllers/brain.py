@@ -1,27 +1,182 @@
-"""The per-robot player loop: observation in, servo targets and radio message out.
+"""The per-robot player loop ("brain"): observation in, servo targets and a radio message out.
 
-Placeholder until the gait and skills land: the robot stands in its home
-posture and holds the role of its player number.
+Every control tick (125 Hz) a brain:
+1. perceives: a camera frame → blob detector → ball estimate from the head's
+   forward kinematics → temporal filter (at the `oracle`/`global` levels a
+   ball percept replaces the image; the rest of the code is the same);
+2. listens: feeds received teammates' messages to its `WorldModel`;
+3. on each 5 Hz round: broadcasts its own pose, ball and role, and decides its
+   role from its own model (robots may disagree);
+4. acts: the role's skill (goalkeeper, striker, or walking to the role's ideal
+   position) gives a walk command; the head tracks the ball or scans; the walk
+   turns both into 15 joint targets — unless the robot is down, when the
+   get-up sequence drives the joints.
+
+A brain sees only its `Observation`: never the simulator's ball.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from arena.composer import home_posture
+from arena.dimensions import BALL_RADIUS, FieldDimensions
+from controllers import head as head_lib
+from controllers import skills
+from controllers.getup import GetUp
 from controllers.observation import Action, Observation
+from controllers.walk import STOP, OmniWalk, WalkCommand
+from coordination.config import CoordinationConfig
 from coordination.roles import Role
+from coordination.world_model import WorldModel
+from perception.ball_estimate import BallEstimate, camera_in_robot, estimate_ball
+from perception.ball_filter import BallFilter
+from perception.detector import BallDetector
 
-_STATIC = {1: Role.GOALKEEPER, 2: Role.STRIKER, 3: Role.DEFENDER}
+LOST_SEARCH_AFTER = 3.0  # Seconds without any ball (own or heard) before the robot turns to search.
+SEARCH_TURN_RATE = 1.0  # rad/s while searching.
+ORACLE_COVARIANCE = 0.05 ** 2  # m² per axis assumed for an oracle percept.
 
 
 class Brain:
-    def __init__(self, team, player, team_size, coordination, perception, dims):
+    """One robot's player loop.
+
+    Args:
+      team: "blue" or "red".
+      player: its number (1 is the goalkeeper).
+      team_size: robots in its team.
+      coordination: its team's coordination configuration (strategy, REC, rates…).
+      perception: "camera", "oracle" or "global".
+      dims: the field.
+      control_dt: seconds between `step` calls.
+    """
+
+    def __init__(self, team: str, player: int, team_size: int, coordination: CoordinationConfig,
+                 perception: str, dims: FieldDimensions, control_dt: float = 0.008):
         self.team, self.player = team, player
-        self._ctrl = np.array(home_posture().ctrl)
+        self.perception = perception
+        self.dims = dims
+        self.control_dt = control_dt
+        # Spread the team's broadcasts over the round so they do not all leave in one tick.
+        phase = (player - 1) / max(team_size, 1) * coordination.message_period
+        self.model = WorldModel(team, player, coordination, dims, send_phase=phase)
+        self.detector = BallDetector()
+        self.filter = BallFilter()
+        self.walk = OmniWalk(control_dt=control_dt)
+        self.getup = GetUp(self.walk.stand_targets(), control_dt=control_dt)
+        self.head_tracker = head_lib.HeadTracker(control_dt=control_dt)
+        self.head_scan = head_lib.HeadScan()
+        self.goalkeeper = skills.Goalkeeper(goal=(-dims.half_length, 0.0))
+        self.striker = skills.Striker(target=(dims.half_length, 0.0))
+        self.goto = skills.GoToPose((0.0, 0.0, 0.0))
+        self.last_detection = None
+        self.last_estimate: BallEstimate | None = None
+        self.role: Role | None = Role.GOALKEEPER if player == 1 else None
+        self._ctrl = self.walk.stand_targets()
+        self._belief = None
 
     def reset(self) -> None:
-        pass
+        """After a referee's placement: stand, forget the walk's state (beliefs and team model stay)."""
+        self.walk.reset()
+        self.getup.reset()
+        self._ctrl = self.walk.stand_targets()
+
+    # --- the tick ---------------------------------------------------------------------------
 
     def step(self, obs: Observation) -> Action:
-        return Action(ctrl=self._ctrl, role=_STATIC.get(self.player, Role.SUPPORTER))
+        t = obs.t
+        belief = self._perceive(obs)
+        ball = tuple(belief.position) if belief is not None and belief.known else None
+        own_age = belief.age if belief is not None else math.inf
+        self.model.update_own(t, obs.pose, ball, ball_age=own_age if ball is not None else 0.0,
+                              ball_confidence=belief.confidence if ball is not None else None)
+        for message in obs.messages:
+            self.model.ingest(message, t)
+        message = None
+        if self.model.broadcast_due(t):
+            self.role = self.model.decide(t)
+            message = self.model.make_message(t)
+        if obs.penalised:
+            self.walk.reset()
+            return Action(ctrl=self.walk.stand_targets(), message=None, role=self.role, ball=ball)
+
+        down_ctrl = self.getup.step(obs.trunk_quat, self._ctrl)
+        if down_ctrl is not None:
+            self._ctrl = down_ctrl
+            return Action(ctrl=down_ctrl, message=message, role=self.role, ball=ball, fallen=True)
+
+        shared = self.model.shared_ball(t)
+        team_ball = ball if ball is not None else (shared.position if shared is not None else None)
+        command, target = self._act(obs, team_ball)
+        head = self._head(obs, ball if ball is not None else team_ball)
+        self._ctrl = self.walk.step(command, head=head, roll=obs.trunk_roll, pitch=obs.trunk_pitch,
+                                    yaw_rate=obs.yaw_rate)
+        return Action(ctrl=self._ctrl, message=message, role=self.role, target=target, ball=ball)
+
+    def _head(self, obs: Observation, ball) -> np.ndarray:
+        """Track the ball while it is believed somewhere; scan for it otherwise."""
+        if ball is not None:
+            self.head_scan.reset()
+            return self.head_tracker.step(obs.pose, (ball[0], ball[1], BALL_RADIUS))
+        return self.head_scan.step()
+
+    # --- perception --------------------------------------------------------------------------
+
+    def _perceive(self, obs: Observation):
+        if self.perception == "camera":
+            if obs.image is None:
+                return self._belief
+            detection = self.detector.detect(obs.image)
+            self.last_detection = detection
+            estimate = None
+            if detection is not None:
+                neck_tilt, head_pan, head_nod = obs.joints[12:15]
+                camera = camera_in_robot(neck_tilt, head_pan, head_nod, obs.trunk_height,
+                                         obs.trunk_roll, obs.trunk_pitch)
+                estimate = estimate_ball(detection, camera, obs.pose)
+            self.last_estimate = estimate
+            self._belief = self.filter.update(obs.t, estimate)
+            return self._belief
+        percept = obs.ball_percept
+        estimate = None
+        if percept is not None:
+            x, y, heading = obs.pose
+            dx, dy = percept.xy[0] - x, percept.xy[1] - y
+            c, s = math.cos(heading), math.sin(heading)
+            rx, ry = c * dx + s * dy, -s * dx + c * dy
+            distance = math.hypot(rx, ry)
+            estimate = BallEstimate(
+                robot_xy=np.array([rx, ry]), distance=distance, bearing=math.atan2(ry, rx),
+                field_xy=np.array(percept.xy, dtype=float),
+                covariance=np.eye(2) * (ORACLE_COVARIANCE if self.perception == "oracle" else 1e-6),
+                confidence=percept.confidence, range_size=distance, range_ground=distance,
+                range_fused=distance)
+        self.last_estimate = estimate
+        self._belief = self.filter.update(obs.t, estimate)
+        return self._belief
+
+    # --- behaviour ------------------------------------------------------------------------------
+
+    def _act(self, obs: Observation, ball) -> tuple[WalkCommand, tuple[float, float, float] | None]:
+        role = self.role
+        sk_obs = skills.Observation(pose=obs.pose, ball=ball, t=obs.t)
+        if role is None:
+            return STOP, None
+        if role is Role.GOALKEEPER:
+            command = self.goalkeeper.step(sk_obs)
+            return command, self.goalkeeper.goto.target
+        if role is Role.STRIKER:
+            if ball is None:
+                return WalkCommand(0.0, 0.0, SEARCH_TURN_RATE), None
+            command = self.striker.step(sk_obs)
+            return command, (ball[0], ball[1], 0.0)
+        target = self.model.target_pose(obs.t)
+        if ball is None and self.model.shared_ball(obs.t) is None:
+            # Nobody knows where the ball is: hold the position and turn to look for it.
+            return WalkCommand(0.0, 0.0, SEARCH_TURN_RATE), target
+        old = self.goto.target
+        if math.hypot(target[0] - old[0], target[1] - old[1]) > 0.05 or abs(
+                skills.wrap_angle(target[2] - old[2])) > 0.15:
+            self.goto.set_target(target)
+        return self.goto.step(sk_obs), target

@@ -34,7 +34,10 @@ class Observation:
       t: game time, seconds.
       pose: own (x, y, heading) in the team frame, with self-localisation noise.
       trunk_height: trunk centre above the carpet, metres (from leg kinematics on the real robot).
-      trunk_roll, trunk_pitch: trunk attitude from the IMU, radians.
+      trunk_roll, trunk_pitch: trunk attitude from the IMU, radians (roll positive: left side
+        up; pitch positive: nose down).
+      trunk_quat: the trunk's orientation estimate from the IMU (w, x, y, z), world frame.
+      yaw_rate: the gyro's yaw rate, rad/s.
       joints: the 15 actuated joints' readings, radians, in `models.ers7.constants.JOINTS` order.
       image: a new head-camera frame (H, W, 3) uint8, or None when no frame is due
         (and always None below the `camera` level).
@@ -50,6 +53,8 @@ class Observation:
     trunk_height: float
     trunk_roll: float
     trunk_pitch: float
+    trunk_quat: np.ndarray
+    yaw_rate: float
     joints: np.ndarray
     image: np.ndarray | None = None
     ball_percept: BallPercept | None = None
@@ -63,7 +68,7 @@ class Action:
 
     Attributes:
       ctrl: the 15 position-servo targets, radians, in actuator order.
-      message: bytes to broadcast now, or None.
+      message: the `CoordinationMessage` to broadcast now, or None.
       role: the role this robot believes it holds (`coordination.roles.Role`), or None.
       target: the pose its role asks for (team frame), or None.
       ball: its current ball estimate (team frame) or None when lost.
@@ -71,7 +76,7 @@ class Action:
     """
 
     ctrl: np.ndarray
-    message: bytes | None = None
+    message: object = None
     role: object = None
     target: tuple[float, float, float] | None = None
     ball: tuple[float, float] | None = None

@@ -151,7 +151,7 @@ class Match:
             self.actions[i] = action
             data.ctrl[r.ctrl] = action.ctrl
             if action.message is not None and not obs.penalised:
-                self.radio.send_bytes(action.message, r.slot.team, r.slot.player, t)
+                self.radio.send(action.message, t)
         self._referee(t)
         self.stats.on_tick(data, t, self.actions, self.sensors.last_fallen)
         if t >= self._next_trace - 1e-9:

@@ -59,7 +59,9 @@ class Sensing:
         if self.level == "camera":
             from render.head_cameras import HeadCameras
 
-            self._cameras = HeadCameras(model, [r.camera_id for r in robots], c.CAMERA_WIDTH, c.CAMERA_HEIGHT)
+            self._camera_names = [model.camera(r.camera_id).name for r in robots]
+            self._cameras = HeadCameras(model, self._camera_names, c.CAMERA_WIDTH, c.CAMERA_HEIGHT,
+                                        fps=match.camera_hz)
             if dump_camera is not None:
                 from switchsim.camera_dump import CameraDump
 
@@ -93,11 +95,13 @@ class Sensing:
             roll = math.atan2(-(-zx * sh + zy * ch), zz)
             obs = Observation(t=t, pose=pose, trunk_height=float(data.xpos[r.trunk_body_id, 2]),
                               trunk_roll=roll, trunk_pitch=pitch,
+                              trunk_quat=data.xquat[r.trunk_body_id].copy(),
+                              yaw_rate=float(r.sensor(data, c.TRUNK_GYRO_SENSOR)[2]),
                               joints=data.qpos[r.joint_qpos].copy())
             if self.level == "camera":
                 if frame_due:
                     t0 = _now()
-                    obs.image = self._cameras.render(data, i)
+                    obs.image = self._cameras.render(data, self._camera_names[i])
                     self.render_seconds += _now() - t0
                     self.frames_rendered += 1
                     self.last_images[i] = obs.image
