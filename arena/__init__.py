@@ -4,7 +4,6 @@ Modules:
 - `dimensions`, `colours`, `goals`: pure Python (no MuJoCo), for code that must stay simulator-free.
 - `field`: the field and the ball as a `mujoco.MjSpec` (`build_field_spec`).
 - `composer`: robots attached to the field, compiled (`compose`, `World`, `robot_prefix`, `kickoff_poses`).
-- `benchmark`: physics and rendering speed (`python -m arena.benchmark`).
 
 Import the MuJoCo parts by module; this package imports nothing on its own.
 """

@@ -149,6 +149,8 @@ class Match:
             obs.penalised = self.referee.is_penalised(i, t)
             action = brain.step(obs)
             self.actions[i] = action
+            if obs.image is not None:
+                self._score_detection(i, brain)
             data.ctrl[r.ctrl] = action.ctrl
             if action.message is not None and not obs.penalised:
                 self.radio.send(action.message, t)
@@ -166,6 +168,15 @@ class Match:
                 data.qvel[v:v + 6] = 0
         self._check_stable()
         self._tick += 1
+
+    def _score_detection(self, i: int, brain) -> None:
+        """Count a camera frame and, when the brain estimated the ball from it, the error against the truth."""
+        self.stats.frames += 1
+        estimate = brain.last_estimate
+        if estimate is None:
+            return
+        true = world_to_team(self.robots[i].slot.team, *self.world.ball_position(self.data)[:2])
+        self.stats.on_detection(float(np.hypot(estimate.field_xy[0] - true[0], estimate.field_xy[1] - true[1])))
 
     def _referee(self, t: float) -> None:
         data = self.data

@@ -14,6 +14,8 @@ import numpy as np
 
 from coordination.roles import Role
 
+JERK_SAMPLE_S = 0.1  # Seconds between the defender positions its jerk is computed from.
+
 
 def robot_name(r) -> str:
     """A robot's name in events and summaries: "blue/2"."""
@@ -140,13 +142,17 @@ class MatchStats:
         if prev is not None and prev[0] == self._pos[defenders[0].slot]:
             self._def_path[team] += float(np.hypot(*(p - prev[1])))
         self._def_prev[team] = (self._pos[defenders[0].slot], p)
+        # Jerk from positions sampled every JERK_SAMPLE_S: at the 125 Hz tick rate the trot's
+        # body sway would swamp the path's own jerk.
         hist = self._def_hist[team]
-        hist.append(p)
+        if hist and data.time - hist[-1][0] < JERK_SAMPLE_S - 1e-9:
+            return
+        hist.append((data.time, p))
         if len(hist) > 4:
             hist.pop(0)
-        if len(hist) == 4 and dt > 0:
+        if len(hist) == 4:
             # Third finite difference of position: jerk, m/s³.
-            j = (hist[3] - 3 * hist[2] + 3 * hist[1] - hist[0]) / dt ** 3
+            j = (hist[3][1] - 3 * hist[2][1] + 3 * hist[1][1] - hist[0][1]) / JERK_SAMPLE_S ** 3
             self._def_jerk_sum[team] += float(np.hypot(*j))
             self._def_jerk_n[team] += 1
 

@@ -1,0 +1,199 @@
+"""Configuration of the team coordination and of the radio, as frozen dataclasses.
+
+Every field has a default; `__post_init__` raises ValueError naming the bad
+field and its value; `from_dict` builds a config from a plain mapping (a TOML
+table, a JSON object) and rejects unknown keys, naming them.
+
+Units: metres, radians, seconds. Utilities are in "metres-equivalent": a
+distance in metres times `w_distance` (1 by default), plus an angle in radians
+times `w_angle` (metres per radian), plus the role exchange cost `rec`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+from typing import Any, Mapping, TypeVar
+
+from coordination.roles import Role
+
+# The two readings of the paper's striker angle term "(θ_Ii−Net − θ_Ball−Net)" (DESIGN.md §6).
+ANGLE_GOAL_ALIGNMENT = "goal_alignment"  # (a) angle between robot→opponent goal and ball→opponent goal.
+ANGLE_FACING = "facing"  # (b) the turn the robot needs to face the ball.
+ANGLE_TERMS = (ANGLE_GOAL_ALIGNMENT, ANGLE_FACING)
+
+_T = TypeVar("_T")
+
+
+def _from_dict(cls: type[_T], d: Mapping[str, Any]) -> _T:
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(d) - names)
+    if unknown:
+        raise ValueError(f"{cls.__name__}: unknown key(s) {', '.join(map(repr, unknown))}; "
+                         f"valid keys: {', '.join(sorted(names))}")
+    return cls(**d)
+
+
+def _check_number(owner: str, name: str, value: Any, *, low: float = 0.0, low_open: bool = False,
+                  high: float = math.inf, high_open: bool = False) -> None:
+    """Raise ValueError unless `value` is a finite real number in the given range."""
+    ok = (isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
+          and (value > low if low_open else value >= low)
+          and (value < high if high_open else value <= high))
+    if not ok:
+        lo = "(" if low_open else "["
+        hi = ")" if high_open else "]"
+        raise ValueError(f"{owner}.{name} must be a finite number in {lo}{low}, {high}{hi}, got {value!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class CoordinationConfig:
+    """How a team allocates roles (paper §3) and keeps its global model.
+
+    Attributes:
+        strategy: allocation strategy by name: "switch" (the paper's greedy
+            priority), "noswitch" (every field player a striker, the paper's
+            baseline), "static" (roles by player number), "optimal" (Hungarian).
+        w_distance: weight of every distance term (per metre).
+        w_angle: weight of the striker's angle term (metres per radian). The
+            paper adds distance and angle unweighted, hence 1.
+        angle_term: which reading of the striker's angle term: "goal_alignment"
+            (reading a, default) or "facing" (reading b). See `utilities.py`.
+        rec: role exchange cost (metres-equivalent), added to a robot's utility
+            for every role it does not hold now — the hysteresis. The default
+            0.3 m is about the error of a camera ball-distance estimate at 2–3 m
+            (10 %) plus the ball's wobble between two 5 Hz rounds, so noise alone
+            does not trade roles, while a ball moved by a third of a metre
+            toward another robot still hands the striker role over.
+        lost_ball_distance: the ball distance (m) a robot counts for itself when it
+            has not seen the ball for `ball_seen_timeout`; larger than the carpet's
+            diagonal (~7.2 m) so that any robot that sees the ball is preferred.
+        ball_seen_timeout: age (s) after which a robot's own ball estimate counts
+            as lost.
+        teammate_timeout: a teammate unheard for longer than this (s) leaves the
+            allocation (penalised, dead); it rejoins when heard again. 1.5 s is
+            7 missed rounds at 5 Hz: rare with 30 % independent loss.
+        message_rate_hz: how often each robot broadcasts (paper: 5 Hz).
+        ball_age_tau: time constant (s) of the age weighting in the shared-ball
+            fusion: an estimate's weight is confidence · exp(−age / tau).
+        static_roles: roles of players 2, 3, 4, … under the "static" strategy, by
+            name; players beyond the list are supporters.
+        supporter_side_deadband: the supporter keeps its side of the field while
+            the ball is within this |y| (m) of the centre line, so that it does
+            not cross the field on every wobble of the ball.
+        goalkeeper_distance: how far (m) in front of its goal centre the
+            goalkeeper stands, on the line to the ball.
+    """
+
+    strategy: str = "switch"
+    w_distance: float = 1.0
+    w_angle: float = 1.0
+    angle_term: str = ANGLE_GOAL_ALIGNMENT
+    rec: float = 0.3
+    lost_ball_distance: float = 10.0
+    ball_seen_timeout: float = 2.0
+    teammate_timeout: float = 1.5
+    message_rate_hz: float = 5.0
+    ball_age_tau: float = 1.0
+    static_roles: tuple[str, ...] = ("striker", "defender", "supporter")
+    supporter_side_deadband: float = 0.2
+    goalkeeper_distance: float = 0.25
+
+    def __post_init__(self) -> None:
+        owner = type(self).__name__
+        # Imported here: allocation imports this module, and the registry is the one list of names.
+        from coordination.allocation import STRATEGIES
+        if self.strategy not in STRATEGIES:
+            raise ValueError(f"{owner}.strategy: unknown strategy {self.strategy!r}; "
+                             f"valid strategies: {', '.join(STRATEGIES)}")
+        if self.angle_term not in ANGLE_TERMS:
+            raise ValueError(f"{owner}.angle_term: unknown reading {self.angle_term!r}; "
+                             f"valid readings: {', '.join(ANGLE_TERMS)}")
+        for name in ("w_distance", "w_angle", "rec", "supporter_side_deadband"):
+            _check_number(owner, name, getattr(self, name))
+        for name in ("lost_ball_distance", "ball_seen_timeout", "teammate_timeout", "message_rate_hz",
+                     "ball_age_tau", "goalkeeper_distance"):
+            _check_number(owner, name, getattr(self, name), low_open=True)
+        # Accept a list (TOML/JSON arrays) but store a tuple so the config stays hashable.
+        roles = self.static_roles
+        if isinstance(roles, str) or not isinstance(roles, (list, tuple)):
+            raise ValueError(f"{owner}.static_roles must be a sequence of role names, got {roles!r}")
+        for name in roles:
+            if not isinstance(name, str) or Role.from_name(name) is Role.GOALKEEPER:
+                raise ValueError(f"{owner}.static_roles: {name!r} is not a field role "
+                                 f"(striker, defender, supporter)")
+        object.__setattr__(self, "static_roles", tuple(roles))
+
+    @property
+    def message_period(self) -> float:
+        """Seconds between two broadcasts of one robot."""
+        return 1.0 / self.message_rate_hz
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "CoordinationConfig":
+        """Build from a mapping of field names; unknown keys raise ValueError naming them."""
+        return _from_dict(cls, d)
+
+    def replace(self, **changes: Any) -> "CoordinationConfig":
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+
+@dataclasses.dataclass(frozen=True)
+class RadioConfig:
+    """The team radio: loss, burst loss, latency and jitter of every message copy.
+
+    Loss follows a Gilbert two-state model per link (sender → receiver): in the
+    bad state every copy is lost, in the good state none is. `loss` is the
+    long-run fraction lost and `burst_length` the mean number of consecutive
+    copies lost; `burst_length=0` means independent (Bernoulli) losses.
+
+    Attributes:
+        loss: long-run loss probability of one copy, in [0, 1].
+        burst_length: mean burst length in messages; 0 (independent) or ≥ 1, and
+            at least loss / (1 − loss) (a burst cannot be shorter than the
+            gaps between bursts allow at that loss rate).
+        latency_s: fixed delivery delay (s).
+        jitter_s: extra delay, uniform in [0, jitter_s] (s); copies may overtake
+            one another.
+        corruption: probability that a delivered copy has one byte flipped in
+            flight (the receiver must detect and drop it).
+    """
+
+    loss: float = 0.0  # Probability; a perfect radio unless asked.
+    burst_length: float = 0.0  # Messages; 0 = independent losses.
+    latency_s: float = 0.01  # Seconds; a UDP broadcast on the AIBO's 802.11b takes milliseconds.
+    jitter_s: float = 0.005  # Seconds.
+    corruption: float = 0.0  # Probability per delivered copy.
+
+    def __post_init__(self) -> None:
+        owner = type(self).__name__
+        _check_number(owner, "loss", self.loss, high=1.0)
+        _check_number(owner, "burst_length", self.burst_length)
+        _check_number(owner, "latency_s", self.latency_s)
+        _check_number(owner, "jitter_s", self.jitter_s)
+        _check_number(owner, "corruption", self.corruption, high=1.0)
+        if 0 < self.burst_length < 1:
+            raise ValueError(f"{owner}.burst_length must be 0 (independent losses) or >= 1 message, "
+                             f"got {self.burst_length!r}")
+        if self.burst_length and 0 < self.loss < 1 and self.burst_length < self.loss / (1 - self.loss):
+            raise ValueError(f"{owner}.burst_length={self.burst_length!r} is too short for loss={self.loss!r}: "
+                             f"it must be at least loss/(1-loss) = {self.loss / (1 - self.loss):.3g}")
+
+    @property
+    def p_good_to_bad(self) -> float:
+        """Per-copy probability that a link enters a loss burst (Gilbert model)."""
+        if self.loss >= 1:
+            return 1.0
+        return self.loss / ((1 - self.loss) * self.burst_length)
+
+    @property
+    def p_bad_to_good(self) -> float:
+        """Per-copy probability that a loss burst ends (Gilbert model): 1 / mean burst length."""
+        return 0.0 if self.loss >= 1 else 1.0 / self.burst_length
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "RadioConfig":
+        """Build from a mapping of field names; unknown keys raise ValueError naming them."""
+        return _from_dict(cls, d)

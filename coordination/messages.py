@@ -1,0 +1,186 @@
+"""The coordination message each robot broadcasts at 5 Hz, and its binary wire format.
+
+A message is bytes on the wire (little-endian, 54 bytes in version 1):
+
+    offset size  field
+    0      2     magic b"SW"
+    2      1     version (1)
+    3      1     team (index into arena.dimensions.TEAMS: 0 blue, 1 red)
+    4      1     sender (player number, 1..MAX_PLAYERS)
+    5      1     role (Role value; 0 = no role yet)
+    6      4     sequence number (uint32, wraps)
+    10     8     send time (float64, game seconds)
+    18     12    pose x, y, heading (float32; team frame, m, m, rad)
+    30     8     ball x, y (float32; team frame, m; 0 when no estimate)
+    38     4     ball age (float32, s; +inf when the sender has no estimate)
+    42     4     ball confidence (float32, [0, 1])
+    46     4     ball distance (float32, m; the sender's own perception; +inf if unknown)
+    50     4     CRC-32 of bytes 0..49
+
+`decode` never raises anything but a `MessageError` (a ValueError) on bad
+input: `TruncatedMessageError` (too short), `CorruptMessageError` (bad magic,
+CRC or field), `VersionMismatchError` (intact but another version),
+`ForeignTeamError` (intact but from another team than expected).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import struct
+import zlib
+
+from arena.dimensions import TEAMS
+from coordination.roles import MAX_PLAYERS, Role
+from coordination.utilities import Point, Pose
+
+MAGIC = b"SW"
+VERSION = 1
+_BODY = struct.Struct("<2sBBBBIdffffffff")  # Everything the CRC covers.
+_CRC = struct.Struct("<I")
+SIZE = _BODY.size + _CRC.size  # Bytes of one version-1 message.
+_MIN_HEADER = 3  # Magic + version: enough to tell a foreign protocol or version from a short message.
+_TEAM_INDEX = {name: k for k, name in enumerate(TEAMS)}
+_SEQ_MOD = 1 << 32
+
+
+class MessageError(ValueError):
+    """Bytes that are not a valid coordination message for this receiver."""
+
+
+class CorruptMessageError(MessageError):
+    """Bad magic, checksum or field value."""
+
+
+class TruncatedMessageError(CorruptMessageError):
+    """Shorter than a message of its version."""
+
+
+class VersionMismatchError(MessageError):
+    """An intact message of another wire-format version."""
+
+
+class ForeignTeamError(MessageError):
+    """An intact message from another team than the receiver's."""
+
+
+def _finite(*values: float) -> bool:
+    return all(math.isfinite(v) for v in values)
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class CoordinationMessage:
+    """What one robot tells its teammates: its own pose, its own ball estimate, its role.
+
+    Attributes:
+        team: "blue" or "red".
+        sender: player number of the sender (1 = goalkeeper).
+        seq: sequence number, 0..2**32-1 (the sender counts up by one a message).
+        send_time: game time (s) when it was sent.
+        pose: sender's (x, y, heading) in the team frame.
+        ball: sender's own ball estimate (x, y) in the team frame, or None.
+        ball_age: seconds since the sender last saw the ball (inf when ball is None).
+        ball_confidence: the sender's confidence in its ball estimate, [0, 1].
+        ball_distance: the sender's own distance to the ball (m), from its own
+            perception; inf when unknown.
+        role: the role the sender holds now, or None before its first decision.
+    """
+
+    team: str
+    sender: int
+    seq: int
+    send_time: float
+    pose: Pose
+    ball: Point | None = None
+    ball_age: float = math.inf
+    ball_confidence: float = 0.0
+    ball_distance: float = math.inf
+    role: Role | None = None
+
+    def __post_init__(self) -> None:
+        if self.team not in _TEAM_INDEX:
+            raise ValueError(f"CoordinationMessage.team must be one of {TEAMS}, got {self.team!r}")
+        if isinstance(self.sender, bool) or not isinstance(self.sender, int) or not 1 <= self.sender <= MAX_PLAYERS:
+            raise ValueError(f"CoordinationMessage.sender must be in 1..{MAX_PLAYERS}, got {self.sender!r}")
+        if isinstance(self.seq, bool) or not isinstance(self.seq, int) or not 0 <= self.seq < _SEQ_MOD:
+            raise ValueError(f"CoordinationMessage.seq must be in 0..2**32-1, got {self.seq!r}")
+        if not math.isfinite(self.send_time):
+            raise ValueError(f"CoordinationMessage.send_time must be finite, got {self.send_time!r}")
+        if len(self.pose) != 3 or not _finite(*self.pose):
+            raise ValueError(f"CoordinationMessage.pose must be 3 finite numbers, got {self.pose!r}")
+        if self.ball is not None:
+            if len(self.ball) != 2 or not _finite(*self.ball):
+                raise ValueError(f"CoordinationMessage.ball must be 2 finite numbers or None, got {self.ball!r}")
+            if not (self.ball_age >= 0 and math.isfinite(self.ball_age)):
+                raise ValueError(f"CoordinationMessage.ball_age must be finite and >= 0 with a ball, "
+                                 f"got {self.ball_age!r}")
+        elif self.ball_age != math.inf:
+            raise ValueError(f"CoordinationMessage.ball_age must be inf without a ball, got {self.ball_age!r}")
+        if not 0.0 <= self.ball_confidence <= 1.0:
+            raise ValueError(f"CoordinationMessage.ball_confidence must be in [0, 1], got {self.ball_confidence!r}")
+        if not self.ball_distance >= 0:  # inf allowed (unknown); NaN refused.
+            raise ValueError(f"CoordinationMessage.ball_distance must be >= 0, got {self.ball_distance!r}")
+        if self.role is not None and not isinstance(self.role, Role):
+            raise ValueError(f"CoordinationMessage.role must be a Role or None, got {self.role!r}")
+
+
+def encode(message: CoordinationMessage) -> bytes:
+    """The message as bytes on the wire (floats are rounded to float32)."""
+    ball = message.ball if message.ball is not None else (0.0, 0.0)
+    try:
+        body = _BODY.pack(MAGIC, VERSION, _TEAM_INDEX[message.team], message.sender,
+                          0 if message.role is None else int(message.role), message.seq, message.send_time,
+                          *message.pose, *ball, message.ball_age, message.ball_confidence, message.ball_distance)
+    except (struct.error, OverflowError) as exc:  # A float beyond float32's range.
+        raise ValueError(f"cannot encode {message!r}: {exc}") from None
+    return body + _CRC.pack(zlib.crc32(body))
+
+
+def _crc_ok(data: bytes) -> bool:
+    if len(data) < _MIN_HEADER + _CRC.size:
+        return False
+    return zlib.crc32(data[:-_CRC.size]) == _CRC.unpack_from(data, len(data) - _CRC.size)[0]
+
+
+def decode(data: bytes, expected_team: str | None = None) -> CoordinationMessage:
+    """Parse bytes from the wire; raise a `MessageError` subclass (and nothing else) if they are not valid.
+
+    `expected_team`, when given, makes an intact message of another team a
+    `ForeignTeamError`.
+    """
+    if not isinstance(data, (bytes, bytearray, memoryview)):
+        raise CorruptMessageError(f"a message is bytes, got {type(data).__name__}")
+    data = bytes(data)
+    if len(data) < _MIN_HEADER:
+        raise TruncatedMessageError(f"{len(data)} bytes is shorter than any message header")
+    if data[:2] != MAGIC:
+        raise CorruptMessageError(f"bad magic {data[:2]!r}")
+    version = data[2]
+    if version != VERSION:
+        # Only an intact message of another version is a version mismatch; a damaged one is corrupt.
+        if not _crc_ok(data):
+            raise CorruptMessageError(f"bad checksum (version byte {version})")
+        raise VersionMismatchError(f"wire-format version {version}, expected {VERSION}")
+    if len(data) < SIZE:
+        raise TruncatedMessageError(f"{len(data)} bytes, a version-{VERSION} message has {SIZE}")
+    if len(data) > SIZE:
+        raise CorruptMessageError(f"{len(data)} bytes, a version-{VERSION} message has {SIZE}")
+    if not _crc_ok(data):
+        raise CorruptMessageError("bad checksum")
+    (_, _, team_index, sender, role_code, seq, send_time, x, y, heading, bx, by, ball_age, confidence,
+     ball_distance) = _BODY.unpack_from(data)
+    if team_index >= len(TEAMS):
+        raise CorruptMessageError(f"bad team index {team_index}")
+    if role_code != 0 and role_code not in Role._value2member_map_:
+        raise CorruptMessageError(f"bad role code {role_code}")
+    has_ball = ball_age != math.inf
+    try:
+        message = CoordinationMessage(
+                team=TEAMS[team_index], sender=sender, seq=seq, send_time=send_time, pose=(x, y, heading),
+                ball=(bx, by) if has_ball else None, ball_age=ball_age, ball_confidence=confidence,
+                ball_distance=ball_distance, role=Role(role_code) if role_code else None)
+    except ValueError as exc:
+        raise CorruptMessageError(f"bad field: {exc}") from None
+    if expected_team is not None and message.team != expected_team:
+        raise ForeignTeamError(f"message from team {message.team!r}, receiver is on {expected_team!r}")
+    return message

@@ -1,0 +1,256 @@
+"""Each robot's global model of its team (paper §3), and its own role decision.
+
+A `WorldModel` belongs to one robot. It holds:
+- the robot's own state (pose, own ball estimate), set from its own perception;
+- each teammate's latest message and when it was received;
+- the active set: itself plus every teammate heard within `teammate_timeout`
+  (a penalised or dead robot leaves the allocation and comes back when heard again);
+- a shared ball fused from everyone's estimates, weighted by confidence and age.
+
+`decide(now)` runs the configured strategy on this robot's own model and
+returns the role it takes. Every robot decides for itself: with losses or delays
+two robots may disagree (two strikers, none); `last_assignment` is the whole
+allocation this robot computed, so the match can measure disagreement.
+
+Clock: game time, shared by all robots (the simulator's), so a teammate's ball
+age now is its broadcast age plus the time since its send time.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Iterable
+
+from arena.dimensions import DEFAULT_FIELD, FieldDimensions
+from coordination.allocation import Assignment, allocate
+from coordination.config import CoordinationConfig
+from coordination.messages import CoordinationMessage
+from coordination.positions import ideal_pose, supporter_side
+from coordination.roles import Role, check_player
+from coordination.utilities import Point, Pose, RobotInput, effective_ball_distance
+
+_SEQ_HALF = 1 << 31  # Serial-number arithmetic on uint32 sequence numbers.
+_TIME_EPS = 1e-9  # Seconds; slack when comparing scheduled game times.
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class SharedBall:
+    """The team's fused ball estimate, as one robot's model holds it.
+
+    Attributes:
+        position: (x, y) in the team frame.
+        age: age (s) of the youngest estimate that went into it.
+        confidence: 1 − Π(1 − w_i) over the fused estimates' weights, in [0, 1].
+        sources: how many estimates were fused.
+    """
+
+    position: Point
+    age: float
+    confidence: float
+    sources: int
+
+
+def fuse_ball(estimates: Iterable[tuple[Point, float, float]], timeout: float, tau: float) -> SharedBall | None:
+    """Fuse (position, age, confidence) estimates into one; None when none is usable.
+
+    Weight of an estimate: confidence · exp(−age / tau); estimates older than
+    `timeout` or with no confidence are left out.
+    """
+    sw = swx = swy = 0.0
+    miss = 1.0
+    youngest = math.inf
+    n = 0
+    for (x, y), age, conf in estimates:
+        if not (0.0 <= age <= timeout) or conf <= 0.0:
+            continue
+        w = conf * math.exp(-age / tau)
+        sw += w
+        swx += w * x
+        swy += w * y
+        miss *= 1.0 - min(w, 1.0)
+        youngest = min(youngest, age)
+        n += 1
+    if n == 0 or sw <= 0.0:
+        return None
+    return SharedBall((swx / sw, swy / sw), youngest, 1.0 - miss, n)
+
+
+@dataclasses.dataclass(slots=True)
+class _Heard:
+    message: CoordinationMessage
+    received_at: float
+
+
+def _newer(a: CoordinationMessage, b: CoordinationMessage) -> bool:
+    """Whether `a` is newer than `b` from the same sender.
+
+    Send time decides (a rebooted robot restarts its sequence numbers, not the
+    game clock); at equal send times, the sequence number in serial arithmetic.
+    """
+    if a.send_time != b.send_time:
+        return a.send_time > b.send_time
+    return 0 < (a.seq - b.seq) % (1 << 32) < _SEQ_HALF
+
+
+class WorldModel:
+    """One robot's model of its team, and its role decision.
+
+    Args:
+        team: "blue" or "red".
+        player: this robot's player number (1 = goalkeeper).
+        config: coordination settings (strategy, weights, REC, timeouts, rate).
+        field: field dimensions.
+        send_phase: offset (s) of this robot's broadcast schedule, to spread the
+            team's messages over the 0.2 s round if wanted.
+
+    Per robot, each control tick: `update_own(...)` from perception; if
+    `broadcast_due(now)`, `radio.send(model.make_message(now), now)`; feed
+    every received message to `ingest`; on each round `decide(now)` gives the
+    role and `target_pose(now)` where to go.
+    """
+
+    def __init__(self, team: str, player: int, config: CoordinationConfig | None = None,
+                 field: FieldDimensions = DEFAULT_FIELD, send_phase: float = 0.0):
+        self.team = team
+        self.player = check_player(player)
+        self.config = CoordinationConfig() if config is None else config
+        self.field = field
+        self.role: Role | None = None
+        self.last_assignment: Assignment = {}
+        self._heard: dict[int, _Heard] = {}
+        self._own_time: float | None = None
+        self._own_pose: Pose = (0.0, 0.0, 0.0)
+        self._own_ball: Point | None = None
+        self._own_ball_age = math.inf
+        self._own_ball_conf = 0.0
+        self._own_ball_distance = math.inf
+        self._seq = 0
+        self._next_send = float(send_phase)
+        self._supporter_side: int | None = None
+
+    # --- own state -------------------------------------------------------------------------------
+
+    def update_own(self, now: float, pose: Pose, ball: Point | None = None, ball_age: float = 0.0,
+                   ball_confidence: float | None = None, ball_distance: float | None = None) -> None:
+        """Record this robot's own pose and own ball estimate at game time `now`.
+
+        `ball_age` is how long ago the robot last saw the ball (0 when it sees it
+        now); `ball_confidence` defaults to 1 with a ball and 0 without;
+        `ball_distance` defaults to the distance from `pose` to `ball` (pass the
+        perceived range instead if perception gives one).
+        """
+        self._own_time = now
+        self._own_pose = (float(pose[0]), float(pose[1]), float(pose[2]))
+        if ball is None:
+            self._own_ball, self._own_ball_age, self._own_ball_conf = None, math.inf, 0.0
+            self._own_ball_distance = math.inf
+            return
+        self._own_ball = (float(ball[0]), float(ball[1]))
+        self._own_ball_age = float(ball_age)
+        self._own_ball_conf = 1.0 if ball_confidence is None else float(ball_confidence)
+        self._own_ball_distance = (math.hypot(ball[0] - pose[0], ball[1] - pose[1])
+                                   if ball_distance is None else float(ball_distance))
+
+    def _own_age(self, now: float) -> float:
+        if self._own_ball is None or self._own_time is None:
+            return math.inf
+        return self._own_ball_age + max(0.0, now - self._own_time)
+
+    # --- radio -----------------------------------------------------------------------------------
+
+    def broadcast_due(self, now: float) -> bool:
+        """Whether this robot's next 5 Hz broadcast is due at `now`."""
+        return now + _TIME_EPS >= self._next_send
+
+    def make_message(self, now: float) -> CoordinationMessage:
+        """This robot's message for `now` (own pose, own ball, own role); advances the schedule and sequence."""
+        if self._own_time is None:
+            raise RuntimeError(f"player {self.player}: update_own() before make_message()")
+        period = self.config.message_period
+        # Keep a steady 5 Hz grid; if the caller fell behind, restart the grid from now.
+        self._next_send = self._next_send + period if now < self._next_send + period else now + period
+        age = self._own_age(now)
+        msg = CoordinationMessage(
+                team=self.team, sender=self.player, seq=self._seq, send_time=now, pose=self._own_pose,
+                ball=self._own_ball,
+                ball_age=age if self._own_ball is not None else math.inf,
+                ball_confidence=self._own_ball_conf, ball_distance=self._own_ball_distance, role=self.role)
+        self._seq = (self._seq + 1) % (1 << 32)
+        return msg
+
+    def ingest(self, message: CoordinationMessage, now: float) -> bool:
+        """Take a teammate's message received at `now`; False when ignored (own, other team, not newer)."""
+        if message.team != self.team or message.sender == self.player:
+            return False
+        prev = self._heard.get(message.sender)
+        if prev is not None and not _newer(message, prev.message):
+            return False
+        self._heard[message.sender] = _Heard(message, now)
+        return True
+
+    # --- the model -------------------------------------------------------------------------------
+
+    def teammates(self, now: float) -> dict[int, CoordinationMessage]:
+        """Latest message of each teammate heard within `teammate_timeout` of `now`, by player number."""
+        limit = now - self.config.teammate_timeout
+        return {p: h.message for p, h in sorted(self._heard.items()) if h.received_at >= limit}
+
+    def active_players(self, now: float) -> tuple[int, ...]:
+        """Player numbers in this robot's allocation at `now`: itself and its active teammates."""
+        return tuple(sorted({self.player, *self.teammates(now)}))
+
+    def robot_inputs(self, now: float) -> list[RobotInput]:
+        """The rows of the utility matrix at `now`: this robot and each active teammate."""
+        if self._own_time is None:
+            raise RuntimeError(f"player {self.player}: update_own() before decide()")
+        cfg = self.config
+        age = self._own_age(now)
+        fresh = age <= cfg.ball_seen_timeout
+        rows = [RobotInput(self.player, self._own_pose, effective_ball_distance(self._own_ball_distance, age, cfg),
+                           self._own_ball if fresh else None, self.role)]
+        for p, m in self.teammates(now).items():
+            age = m.ball_age + max(0.0, now - m.send_time)
+            fresh = age <= cfg.ball_seen_timeout
+            rows.append(RobotInput(p, m.pose, effective_ball_distance(m.ball_distance, age, cfg),
+                                   m.ball if fresh else None, m.role))
+        return rows
+
+    def shared_ball(self, now: float) -> SharedBall | None:
+        """The team's ball fused from this robot's and its active teammates' estimates; None if nobody has one."""
+        cfg = self.config
+        estimates = []
+        if self._own_ball is not None:
+            estimates.append((self._own_ball, self._own_age(now), self._own_ball_conf))
+        for m in self.teammates(now).values():
+            if m.ball is not None:
+                estimates.append((m.ball, m.ball_age + max(0.0, now - m.send_time), m.ball_confidence))
+        return fuse_ball(estimates, cfg.ball_seen_timeout, cfg.ball_age_tau)
+
+    # --- decisions -------------------------------------------------------------------------------
+
+    def decide(self, now: float) -> Role:
+        """Allocate roles from this robot's model at `now` and take its own; returns it."""
+        self.last_assignment = allocate(self.robot_inputs(now), self.config, self.field)
+        self.role = self.last_assignment[self.player]
+        return self.role
+
+    def target_pose(self, now: float) -> Pose:
+        """Where this robot's current role wants it (team frame): see `positions.ideal_pose`.
+
+        The striker aims at its own ball estimate while fresh, else at the shared
+        ball; the other roles place themselves from the shared ball.
+        """
+        role = self.role if self.role is not None else self.decide(now)
+        ball: Point | None = None
+        if role is Role.STRIKER and self._own_ball is not None and self._own_age(now) <= self.config.ball_seen_timeout:
+            ball = self._own_ball
+        else:
+            shared = self.shared_ball(now)
+            ball = shared.position if shared is not None else None
+        side = None
+        if role is Role.SUPPORTER:
+            side = supporter_side(0.0 if ball is None else ball[1], self._supporter_side,
+                                  self.config.supporter_side_deadband)
+            self._supporter_side = side
+        return ideal_pose(role, ball, self.field, self.config, side)

@@ -1,0 +1,278 @@
+"""`switchsim bench gait`: walking figures of the ERS-7 controllers, printed as a table.
+
+Measures (nothing asserts; each row shows the figure, its target and whether it is met):
+- straight-line speeds (forward, backward, left, right) and turn rates, each
+  averaged over 10 s of simulated time after a 1 s ramp-up, in the robot's own frame;
+- falls during a long walk under seeded random commands;
+- go-to-pose: how many of N seeded random targets are reached within 5 cm and 10°;
+- striker: from 1 m behind the ball, how many of N seeded trials push it into an
+  empty goal within 30 s;
+- get-up: tip-overs onto either side, and whether the robot stands again.
+
+The striker trials read the ball's position straight from the simulator, as a
+stand-in for perception in this benchmark only; in matches the brain gets its
+ball estimate from the camera.
+
+Deterministic: the same --seed gives the same table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import mujoco
+import numpy as np
+
+from controllers.getup import tilt_angle
+from controllers.sim_harness import CONTROL_SUBSTEPS, RobotSim
+from controllers.skills import GoToPose, Observation, Striker, wrap_angle
+from controllers.walk import STOP, WalkCommand, WalkLimits
+from models.ers7 import constants as c
+
+_BALL_RADIUS = 0.042  # Metres (DESIGN.md §4).
+_BALL_MASS = 0.05  # Kilograms.
+_GOAL_X = 2.7  # Metres: the goal line, team frame = world frame here.
+_GOAL_WIDTH = 0.8  # Metres between the posts.
+_GOAL_DEPTH = 0.3  # Metres.
+_GOAL_HEIGHT = 0.3  # Metres.
+_POST_RADIUS = 0.02  # Metres.
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of `switchsim bench gait`."""
+    parser.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0)")
+    parser.add_argument("--walk-minutes", type=float, default=10.0,
+                        help="simulated minutes of the random-command walk (default 10)")
+    parser.add_argument("--targets", type=int, default=20, help="go-to-pose targets (default 20)")
+    parser.add_argument("--trials", type=int, default=10, help="striker trials (default 10)")
+    parser.add_argument("--speed-seconds", type=float, default=10.0,
+                        help="seconds each speed is measured over (default 10)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run every measurement and print the table. Returns 0."""
+    t_wall = time.perf_counter()
+    rows: list[tuple[str, str, str, str]] = []
+    sim = RobotSim()
+    limits = sim.walk.limits
+    secs = args.speed_seconds
+    speed_cases = [
+        ("forward speed", WalkCommand(limits.max_forward), 0, 0.30, "m/s", ">= 0.30 (0.45 stretch)"),
+        ("backward speed", WalkCommand(-limits.max_backward), 0, -0.15, "m/s", "<= -0.15"),
+        ("sideways speed (left)", WalkCommand(0.0, limits.max_sideways), 1, 0.15, "m/s", ">= 0.15"),
+        ("sideways speed (right)", WalkCommand(0.0, -limits.max_sideways), 1, -0.15, "m/s", "<= -0.15"),
+        ("turn rate (left)", WalkCommand(0.0, 0.0, limits.max_turn), 2, 1.5, "rad/s", ">= 1.5"),
+        ("turn rate (right)", WalkCommand(0.0, 0.0, -limits.max_turn), 2, -1.5, "rad/s", "<= -1.5"),
+    ]
+    for name, cmd, axis, target, unit, target_text in speed_cases:
+        v, tilt, falls = measure_velocity(sim, cmd, secs)
+        value = v[axis]
+        ok = value >= target if target > 0 else value <= target
+        rows.append((f"{name}, cmd {cmd.as_array()[axis]:+.2f}", f"{value:+.3f} {unit} (tilt max {tilt:.0f}°, falls {falls})",
+                     target_text, _ok(ok and falls == 0)))
+
+    falls, walked, max_tilt = random_walk(sim, args.walk_minutes * 60.0, np.random.default_rng(args.seed))
+    rows.append((f"random-command walk, {args.walk_minutes:g} min", f"{falls} falls, {walked:.0f} m walked, tilt max {max_tilt:.0f}°",
+                 "0 falls", _ok(falls == 0)))
+
+    reached, worst_d, worst_a, mean_t = go_to_pose_trials(sim, args.targets, np.random.default_rng(args.seed + 1))
+    rows.append((f"go-to-pose, {args.targets} random targets", f"{reached}/{args.targets} reached; worst {worst_d * 100:.1f} cm, "
+                 f"{math.degrees(worst_a):.1f}°; mean {mean_t:.1f} s", "all within 5 cm, 10°", _ok(reached == args.targets)))
+
+    goals, times = striker_trials(args.trials, np.random.default_rng(args.seed + 2))
+    need = math.ceil(0.9 * args.trials)
+    t_text = f"; mean {np.mean(times):.1f} s" if times else ""
+    rows.append((f"striker, {args.trials} trials from 1 m behind", f"{goals}/{args.trials} goals within 30 s{t_text}",
+                 f">= {need}/{args.trials}", _ok(goals >= need)))
+
+    ups, total, mean_up = getup_trials(sim)
+    rows.append(("get-up after a tip-over (sides, nose, tail)", f"{ups}/{total} stood up; mean {mean_up:.1f} s", "all", _ok(ups == total)))
+
+    _print_table(rows)
+    print(f"\nseed {args.seed}; physics {sim.model.opt.timestep * 1000:.0f} ms, control {CONTROL_SUBSTEPS * sim.model.opt.timestep * 1000:.0f} ms; "
+          f"wall {time.perf_counter() - t_wall:.0f} s")
+    print("striker trials read the ball position from the simulator (a stand-in for perception, this benchmark only).")
+    return 0
+
+
+def _ok(flag: bool) -> str:
+    return "yes" if flag else "NO"
+
+
+def _print_table(rows) -> None:
+    header = ("measurement", "result", "target", "met")
+    widths = [max(len(r[i]) for r in rows + [header]) for i in range(4)]
+    line = "  ".join(h.ljust(w) for h, w in zip(header, widths))
+    print(line)
+    print("  ".join("-" * w for w in widths))
+    for r in rows:
+        print("  ".join(v.ljust(w) for v, w in zip(r, widths)))
+
+
+# --- Measurements ---------------------------------------------------------------
+
+
+def measure_velocity(sim: RobotSim, command: WalkCommand, seconds: float, ramp: float = 1.0):
+    """Mean (forward, sideways, turn) velocity in the robot's frame over `seconds` after `ramp`.
+
+    Returns ((vx, vy, omega), max tilt in degrees, falls).
+    """
+    sim.reset()
+    falls0 = sim.getup.fall_count
+    sim.run(command, ramp)
+    x, y, th = sim.pose
+    fwd = side = turn = 0.0
+    max_tilt = 0.0
+    for _ in range(int(round(seconds / sim.walk.control_dt))):
+        sim.tick(command)
+        nx, ny, nth = sim.pose
+        dx, dy = nx - x, ny - y
+        fwd += math.cos(th) * dx + math.sin(th) * dy
+        side += -math.sin(th) * dx + math.cos(th) * dy
+        turn += wrap_angle(nth - th)
+        x, y, th = nx, ny, nth
+        max_tilt = max(max_tilt, math.degrees(tilt_angle(sim.quat)))
+    return (fwd / seconds, side / seconds, turn / seconds), max_tilt, sim.getup.fall_count - falls0
+
+
+def random_walk(sim: RobotSim, seconds: float, rng: np.random.Generator):
+    """Walk under random commands held 0.5–3 s each (a fifth of them zero). Returns (falls, metres walked, max tilt°)."""
+    sim.reset()
+    lim: WalkLimits = sim.walk.limits
+    falls0 = sim.getup.fall_count
+    t_end = sim.time + seconds
+    walked = 0.0
+    max_tilt = 0.0
+    prev = sim.pose
+    while sim.time < t_end:
+        if rng.random() < 0.2:
+            cmd = STOP
+        else:
+            cmd = WalkCommand(rng.uniform(-lim.max_backward, lim.max_forward),
+                              rng.uniform(-lim.max_sideways, lim.max_sideways),
+                              rng.uniform(-lim.max_turn, lim.max_turn))
+        hold = rng.uniform(0.5, 3.0)
+        for _ in range(int(hold / sim.walk.control_dt)):
+            sim.tick(cmd)
+            pose = sim.pose
+            walked += math.hypot(pose[0] - prev[0], pose[1] - prev[1])
+            prev = pose
+            max_tilt = max(max_tilt, math.degrees(tilt_angle(sim.quat)))
+    return sim.getup.fall_count - falls0, walked, max_tilt
+
+
+def go_to_pose_trials(sim: RobotSim, n: int, rng: np.random.Generator, timeout: float = 20.0):
+    """Random targets 0.3–1.5 m away, any heading. Returns (reached, worst distance, worst angle, mean time)."""
+    reached = 0
+    worst_d = worst_a = 0.0
+    times = []
+    for _ in range(n):
+        sim.reset()
+        r, b = rng.uniform(0.3, 1.5), rng.uniform(-math.pi, math.pi)
+        skill = GoToPose((r * math.cos(b), r * math.sin(b), rng.uniform(-math.pi, math.pi)))
+        t0 = sim.time
+        arrived_at = None
+        while sim.time - t0 < timeout:
+            sim.tick(skill.step(Observation(sim.pose, t=sim.time)))
+            if skill.arrived and arrived_at is None:
+                arrived_at = sim.time - t0
+            if arrived_at is not None and sim.time - t0 > arrived_at + 1.0:
+                break  # One more second standing: the pose is judged after the robot has stopped.
+        d, a = skill.errors(sim.pose)
+        worst_d, worst_a = max(worst_d, d), max(worst_a, a)
+        if d <= 0.05 and a <= math.radians(10.0) and arrived_at is not None:
+            reached += 1
+            times.append(arrived_at)
+    return reached, worst_d, worst_a, float(np.mean(times)) if times else float("nan")
+
+
+def soccer_model() -> mujoco.MjModel:
+    """scene.xml plus an orange ball and an empty goal at x = +2.7 (posts, crossbar, net walls)."""
+    spec = mujoco.MjSpec.from_file(str(c.SCENE_XML))
+    ball = spec.worldbody.add_body(name="ball", pos=[0.5, 0.0, _BALL_RADIUS])
+    ball.add_freejoint(name="ball_root")
+    # condim 6: rolling friction slows the ball on the carpet.
+    ball.add_geom(name="ball", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[_BALL_RADIUS, 0, 0], mass=_BALL_MASS,
+                  rgba=[1.0, 0.45, 0.0, 1.0], condim=6, friction=[0.7, 0.005, 0.002])
+    goal = spec.worldbody.add_body(name="goal", pos=[_GOAL_X, 0.0, 0.0])
+    hw = _GOAL_WIDTH / 2 + _POST_RADIUS
+    for side in (1, -1):
+        goal.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[_POST_RADIUS, _GOAL_HEIGHT / 2, 0],
+                      pos=[_POST_RADIUS, side * hw, _GOAL_HEIGHT / 2], rgba=[1, 0.9, 0.1, 1])
+        goal.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[_GOAL_DEPTH / 2, 0.005, _GOAL_HEIGHT / 2],
+                      pos=[_GOAL_DEPTH / 2, side * hw, _GOAL_HEIGHT / 2], rgba=[1, 0.9, 0.1, 1])
+    goal.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.005, hw, _GOAL_HEIGHT / 2],
+                  pos=[_GOAL_DEPTH, 0, _GOAL_HEIGHT / 2], rgba=[1, 0.9, 0.1, 1])
+    goal.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[_POST_RADIUS, hw, _POST_RADIUS],
+                  pos=[_POST_RADIUS, 0, _GOAL_HEIGHT], rgba=[1, 0.9, 0.1, 1])
+    return spec.compile()
+
+
+def striker_trials(n: int, rng: np.random.Generator, timeout: float = 30.0):
+    """Ball at a random spot, the robot 1 m behind it (away from the goal), heading ±45° off the ball.
+
+    Returns (goals, times to score).
+    """
+    sim = RobotSim(model=soccer_model())
+    ball_adr = sim.model.jnt_qposadr[sim.model.joint("ball_root").id]
+    ball_vel = sim.model.jnt_dofadr[sim.model.joint("ball_root").id]
+    goals = 0
+    times = []
+    for _ in range(n):
+        bx, by = rng.uniform(-0.5, 1.5), rng.uniform(-1.0, 1.0)
+        push = math.atan2(-by, _GOAL_X - bx)
+        rx, ry = bx - math.cos(push), by - math.sin(push)
+        heading = push + rng.uniform(-math.pi / 4, math.pi / 4)
+        sim.reset((rx, ry, heading),
+                  before_settle=lambda m, d: _place_ball(m, d, ball_adr, ball_vel, (bx, by)))
+        skill = Striker()
+        t0 = sim.time
+        while sim.time - t0 < timeout:
+            ball = sim.data.qpos[ball_adr:ball_adr + 2]
+            if ball[0] > _GOAL_X + _BALL_RADIUS and abs(ball[1]) < _GOAL_WIDTH / 2:
+                goals += 1
+                times.append(sim.time - t0)
+                break
+            sim.tick(skill.step(Observation(sim.pose, (float(ball[0]), float(ball[1])), t=sim.time)))
+    return goals, times
+
+
+def _place_ball(model: mujoco.MjModel, data: mujoco.MjData, adr: int, vel_adr: int, xy) -> None:
+    data.qpos[adr:adr + 3] = (xy[0], xy[1], _BALL_RADIUS)
+    data.qpos[adr + 3:adr + 7] = (1, 0, 0, 0)
+    data.qvel[vel_adr:vel_adr + 6] = 0
+
+
+def getup_trials(sim: RobotSim, timeout: float = 10.0):
+    """Tip the robot onto each side, its nose and its tail; count how many stand again. Returns (ups, total, mean s)."""
+    ups, times = 0, []
+    cases = [((1, 0, 0), math.pi / 2), ((1, 0, 0), -math.pi / 2), ((0, 1, 0), math.pi / 2), ((0, 1, 0), -math.pi / 2)]
+    for axis, angle in cases:
+        sim.reset()
+        a = sim.model.jnt_qposadr[sim.model.joint(c.FREE_JOINT).id]
+        sim.data.qpos[a + 2] = 0.2
+        s = math.sin(angle / 2)
+        sim.data.qpos[a + 3:a + 7] = (math.cos(angle / 2), axis[0] * s, axis[1] * s, axis[2] * s)
+        mujoco.mj_forward(sim.model, sim.data)
+        t0 = sim.time
+        falls0 = sim.getup.fall_count
+        while sim.time - t0 < timeout:
+            sim.tick(STOP)
+            if sim.getup.fall_count > falls0 and sim.getup.state == "upright":
+                ups += 1
+                times.append(sim.time - t0)
+                break
+    return ups, len(cases), float(np.mean(times)) if times else float("nan")
+
+
+def main() -> int:
+    """Run the benchmark stand-alone: `python -m switchsim.bench.gait`."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_arguments(parser)
+    return run(parser.parse_args())
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

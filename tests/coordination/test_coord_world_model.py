@@ -1,0 +1,261 @@
+"""Each robot's global model: ingestion, timeouts, ball fusion, own decision; and the team over the radio."""
+
+import math
+
+import numpy as np
+import pytest
+
+from coordination.config import CoordinationConfig, RadioConfig
+from coordination.messages import CoordinationMessage
+from coordination.positions import defender_position, striker_target, supporter_position
+from coordination.radio import Radio
+from coordination.roles import Role
+from coordination.world_model import SharedBall, WorldModel, fuse_ball
+
+CFG = CoordinationConfig()
+S, D, P, G = Role.STRIKER, Role.DEFENDER, Role.SUPPORTER, Role.GOALKEEPER
+
+
+def heard(sender, t, pose=(0.0, 0.0, 0.0), ball=(0.0, 0.0), age=0.0, conf=1.0, dist=None, role=None,
+          seq=None, team="blue"):
+    if dist is None:
+        dist = math.hypot(ball[0] - pose[0], ball[1] - pose[1]) if ball is not None else math.inf
+    return CoordinationMessage(team=team, sender=sender, seq=int(t * 5) if seq is None else seq, send_time=t,
+                               pose=pose, ball=ball, ball_age=age if ball is not None else math.inf,
+                               ball_confidence=conf if ball is not None else 0.0, ball_distance=dist, role=role)
+
+
+# --- the model alone ------------------------------------------------------------------------------
+
+def test_ingest_keeps_the_newest_and_ignores_own_and_foreign():
+    wm = WorldModel("blue", 2)
+    assert wm.ingest(heard(3, 1.0, pose=(1.0, 0.0, 0.0)), now=1.0)
+    assert not wm.ingest(heard(3, 0.8, pose=(9.0, 0.0, 0.0)), now=1.1)  # Older (overtaken in flight).
+    assert not wm.ingest(heard(3, 1.0, pose=(9.0, 0.0, 0.0)), now=1.1)  # Duplicate.
+    assert wm.ingest(heard(3, 1.0, seq=6, pose=(2.0, 0.0, 0.0)), now=1.1)  # Same time, later sequence.
+    assert wm.ingest(heard(3, 3.0, seq=0, pose=(3.0, 0.0, 0.0)), now=3.0)  # Rebooted: sequence restarts.
+    assert not wm.ingest(heard(2, 4.0), now=4.0)  # Own.
+    assert not wm.ingest(heard(4, 4.0, team="red"), now=4.0)  # Other team.
+    assert wm.teammates(3.0)[3].pose == (3.0, 0.0, 0.0)
+    assert 4 not in wm.teammates(4.0)
+
+
+def test_unheard_teammate_leaves_the_allocation_and_comes_back():
+    wm = WorldModel("blue", 3)
+    wm.update_own(0.0, (-1.0, 1.0, 0.0), ball=(0.0, 0.0))
+    wm.ingest(heard(2, 0.0, pose=(-0.2, 0.0, 0.0), role=S), now=0.0)  # 2 is at the ball.
+    assert wm.active_players(1.4) == (2, 3)
+    wm.update_own(1.4, (-1.0, 1.0, 0.0), ball=(0.0, 0.0))
+    assert wm.decide(1.4) is D
+    # 2 is penalised: silent for longer than the timeout; 3 takes the striker role.
+    wm.update_own(1.6, (-1.0, 1.0, 0.0), ball=(0.0, 0.0))
+    assert wm.active_players(1.6) == (3,)
+    assert wm.decide(1.6) is S
+    assert wm.last_assignment == {3: S}
+    # 2 is back and at the ball again: heard, it rejoins (and REC protects 3's role only by 0.3 m).
+    wm.ingest(heard(2, 31.6, pose=(-0.1, 0.0, 0.0), role=None), now=31.6)
+    wm.update_own(31.6, (-1.0, 1.0, 0.0), ball=(0.0, 0.0))
+    assert wm.active_players(31.6) == (2, 3)
+    assert wm.decide(31.6) is D
+
+
+def test_lost_ball_teammate_gets_the_large_distance():
+    wm = WorldModel("blue", 2)
+    wm.update_own(10.0, (0.0, 0.0, 0.0), ball=(1.0, 0.0))
+    wm.ingest(heard(3, 10.0, ball=(0.5, 0.0), age=CFG.ball_seen_timeout - 0.1, pose=(0.4, 0.0, 0.0)), now=10.0)
+    wm.ingest(heard(4, 10.0, ball=None, pose=(0.9, 0.0, 0.0)), now=10.0)
+    rows = {r.player: r for r in wm.robot_inputs(10.0)}
+    assert rows[2].ball_distance == pytest.approx(1.0)
+    assert rows[3].ball_distance == pytest.approx(0.1)
+    assert rows[4].ball_distance == CFG.lost_ball_distance and rows[4].ball is None
+    # 0.2 s later 3's estimate is past the timeout: it counts as lost too.
+    rows = {r.player: r for r in wm.robot_inputs(10.2)}
+    assert rows[3].ball_distance == CFG.lost_ball_distance
+    assert wm.decide(10.2) is S
+
+
+def test_fuse_ball_hand_computed():
+    # Equal confidence, ages 0 and tau: weights 1 and 1/e.
+    fused = fuse_ball([((0.0, 0.0), 0.0, 1.0), ((1.0, 2.0), 1.0, 1.0)], timeout=2.0, tau=1.0)
+    w = math.exp(-1.0)
+    assert fused.position == pytest.approx((w / (1 + w), 2 * w / (1 + w)))
+    assert fused.age == 0.0 and fused.sources == 2
+    assert fused.confidence == pytest.approx(1.0)
+    # Confidence weighs too; stale and zero-confidence estimates are left out.
+    fused = fuse_ball([((0.0, 0.0), 0.0, 0.25), ((1.0, 0.0), 0.0, 0.75), ((9.0, 9.0), 3.0, 1.0),
+                       ((7.0, 7.0), 0.0, 0.0)], timeout=2.0, tau=1.0)
+    assert fused == SharedBall(pytest.approx((0.75, 0.0)), 0.0, pytest.approx(1 - 0.75 * 0.25), 2)
+    assert fuse_ball([((1.0, 1.0), 5.0, 1.0)], timeout=2.0, tau=1.0) is None
+    assert fuse_ball([], timeout=2.0, tau=1.0) is None
+
+
+def test_shared_ball_uses_own_and_teammates_estimates():
+    wm = WorldModel("blue", 2)
+    wm.update_own(5.0, (0.0, 0.0, 0.0), ball=(1.0, 0.0), ball_confidence=0.5)
+    wm.ingest(heard(3, 5.0, ball=(2.0, 0.0), conf=0.5), now=5.0)
+    assert wm.shared_ball(5.0).position == pytest.approx((1.5, 0.0))
+    wm.update_own(5.0, (0.0, 0.0, 0.0), ball=None)
+    assert wm.shared_ball(5.0).position == pytest.approx((2.0, 0.0))
+    assert wm.shared_ball(20.0) is None  # Teammate timed out, own ball lost.
+
+
+def test_broadcasts_at_5_hz_from_a_125_hz_loop():
+    wm = WorldModel("blue", 2)
+    sent = []
+    for k in range(1250):  # 10 s of 8 ms control ticks.
+        t = k * 0.008
+        wm.update_own(t, (0.0, 0.0, 0.0), ball=(1.0, 0.0))
+        if wm.broadcast_due(t):
+            sent.append(wm.make_message(t))
+    assert len(sent) == 50
+    assert [m.seq for m in sent] == list(range(50))
+    gaps = np.diff([m.send_time for m in sent])
+    assert gaps.min() >= 0.2 - 0.008 - 1e-9 and gaps.max() <= 0.2 + 0.008 + 1e-9
+
+
+def test_message_carries_own_state_and_role():
+    wm = WorldModel("red", 4)
+    with pytest.raises(RuntimeError, match="update_own"):
+        wm.make_message(0.0)
+    with pytest.raises(RuntimeError, match="update_own"):
+        wm.decide(0.0)
+    wm.update_own(1.0, (0.5, -0.5, 0.1), ball=(1.0, 0.0), ball_age=0.3, ball_confidence=0.8)
+    wm.decide(1.0)
+    m = wm.make_message(1.5)
+    assert (m.team, m.sender, m.pose, m.ball, m.role) == ("red", 4, (0.5, -0.5, 0.1), (1.0, 0.0), S)
+    assert m.ball_age == pytest.approx(0.8) and m.ball_confidence == 0.8
+    assert m.ball_distance == pytest.approx(math.hypot(0.5, 0.5))
+
+
+def test_goalkeeper_is_always_goalkeeper():
+    wm = WorldModel("blue", 1)
+    wm.update_own(0.0, (-2.6, 0.0, 0.0), ball=(-2.4, 0.0))  # The ball is at its feet, nobody else around.
+    assert wm.decide(0.0) is G
+
+
+def test_target_pose_by_role():
+    wm = WorldModel("blue", 2)
+    wm.update_own(0.0, (0.0, 0.0, 0.0), ball=(1.0, 0.5))
+    wm.ingest(heard(3, 0.0, pose=(0.9, 0.5, 0.0), ball=(1.0, 0.4)), now=0.0)  # 3 is the striker.
+    wm.ingest(heard(4, 0.0, pose=(-2.0, 0.0, 0.0), ball=(1.0, 0.6)), now=0.0)  # 4 the defender.
+    assert wm.decide(0.0) is P
+    assert wm.target_pose(0.0) == pytest.approx(supporter_position(wm.shared_ball(0.0).position))
+    solo = WorldModel("blue", 2)
+    solo.update_own(0.0, (0.0, 0.0, 0.0), ball=(1.0, 0.5))
+    solo.decide(0.0)
+    assert solo.target_pose(0.0) == striker_target((1.0, 0.5))  # Its own estimate.
+    defender = WorldModel("blue", 4, CFG.replace(strategy="static", static_roles=("striker", "defender",
+                                                                                    "defender")))
+    defender.update_own(0.0, (-2.0, 0.0, 0.0), ball=(0.0, 0.0))
+    assert defender.decide(0.0) is D
+    assert defender.target_pose(0.0) == pytest.approx(defender_position((0.0, 0.0)))
+
+
+def test_supporter_keeps_its_side_while_the_ball_wobbles_on_the_centre_line():
+    wm = WorldModel("blue", 4, CFG.replace(strategy="static"))
+    sides = []
+    for k, y in enumerate([0.3, 0.1, -0.1, 0.15, -0.15, -0.3]):
+        wm.update_own(k * 0.2, (1.0, 0.0, 0.0), ball=(0.0, y))
+        wm.decide(k * 0.2)
+        sides.append(math.copysign(1, wm.target_pose(k * 0.2)[1] - y))
+    assert sides == [-1, -1, -1, -1, -1, 1]
+
+
+# --- a team over the radio ------------------------------------------------------------------------
+
+POSES = {1: (-2.5, 0.0, 0.0), 2: (-1.0, 0.5, 0.0), 3: (0.0, 0.5, math.pi), 4: (1.0, -1.0, 0.0)}
+
+
+class Team:
+    """Four robots with perfect perception of a ball they all see, talking over a radio."""
+
+    def __init__(self, cfg=CFG, radio_cfg=RadioConfig(), seed=0):
+        self.radio = Radio(radio_cfg, np.random.default_rng(seed))
+        self.models = {p: WorldModel("blue", p, cfg) for p in POSES}
+        for p in POSES:
+            self.radio.join("blue", p)
+        self.t = 0.0
+
+    def round(self, ball):
+        """One 0.2 s message round; returns every robot's own role."""
+        for p, wm in self.models.items():
+            wm.update_own(self.t, POSES[p], ball=ball)
+            if wm.broadcast_due(self.t):
+                self.radio.send(wm.make_message(self.t), self.t)
+        mid = self.t + 0.1
+        for p, wm in self.models.items():
+            for m in self.radio.receive("blue", p, mid):
+                wm.ingest(m, mid)
+            wm.update_own(mid, POSES[p], ball=ball)
+            wm.decide(mid)
+        self.t += 0.2
+        return {p: wm.role for p, wm in self.models.items()}
+
+
+def strikers(roles):
+    return sorted(p for p, r in roles.items() if r is S)
+
+
+BALL_NEAR_2_AND_3 = (-0.52, 0.5)  # U_striker: 2 ≈ 0.50, 3 ≈ 0.55 — a near tie.
+
+
+def _jitter(rng, radius=0.08):  # Metres; moves each ball distance by at most 0.08 < REC / 2.
+    a, r = rng.uniform(0, 2 * math.pi), radius * math.sqrt(rng.uniform())
+    return (BALL_NEAR_2_AND_3[0] + r * math.cos(a), BALL_NEAR_2_AND_3[1] + r * math.sin(a))
+
+
+def _settled(team):
+    for _ in range(3):
+        roles = team.round(BALL_NEAR_2_AND_3)
+    return roles
+
+
+def test_ball_jitter_smaller_than_rec_causes_no_switch():
+    team = Team()
+    settled = _settled(team)
+    assert strikers(settled) == [2]
+    rng = np.random.default_rng(11)
+    history = [team.round(_jitter(rng)) for _ in range(100)]
+    assert all(roles == settled for roles in history)  # No role changes at all.
+
+
+def test_without_rec_the_same_jitter_makes_roles_flap():
+    team = Team(cfg=CFG.replace(rec=0.0))
+    assert strikers(_settled(team)) == [2]
+    rng = np.random.default_rng(11)
+    history = [strikers(team.round(_jitter(rng))) for _ in range(100)]
+    switches = sum(a != b for a, b in zip(history, history[1:]))
+    assert switches >= 10
+
+
+@pytest.mark.parametrize("strategy", ["switch", "optimal"])
+def test_a_large_ball_move_hands_the_striker_role_over_within_3_rounds(strategy):
+    team = Team(cfg=CFG.replace(strategy=strategy))
+    assert strikers(_settled(team)) in ([2], [3])
+    for k in range(1, 4):  # Ball dragged next to player 4 (paper §5.2).
+        roles = team.round((0.9, -0.9))
+        if strikers(roles) == [4] and all(wm.last_assignment == team.models[1].last_assignment
+                                          for wm in team.models.values()):
+            break
+    else:
+        pytest.fail(f"striker role not handed over after 3 rounds: {roles}")
+    assert k <= 3
+
+
+def test_robots_can_disagree_when_one_is_deaf():
+    team = Team()
+    _settled(team)
+    # 2 goes deaf: its teammates time out in its model and it believes it is the only field player.
+    deaf = team.models[2]
+    deaf._heard.clear()
+    deaf.decide(team.t)
+    assert deaf.last_assignment == {2: S}
+    assert team.models[3].last_assignment[2] is S and len(team.models[3].last_assignment) == 4
+
+
+def test_same_seed_same_match():
+    def run(seed):
+        team = Team(radio_cfg=RadioConfig(loss=0.3, burst_length=2.0, jitter_s=0.05), seed=seed)
+        rng = np.random.default_rng(3)
+        return [team.round((rng.uniform(-2, 2), rng.uniform(-1.5, 1.5))) for _ in range(60)]
+    assert run(4) == run(4)
