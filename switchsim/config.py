@@ -214,6 +214,9 @@ def from_dict(values: Mapping[str, Any]) -> Config:
     unknown = sorted(set(values) - set(_SECTIONS))
     _check(not unknown, f"unknown section(s): {', '.join(f'[{u}]' for u in unknown)}; "
            f"sections are {', '.join(f'[{s}]' for s in _SECTIONS)}")
+    _check("strategy" not in values.get("coordination", {}),
+           "[coordination] strategy is not set here: each team's strategy is match.coordination "
+           "(team blue) and match.opponents (team red)")
     sections = {}
     for name in _SECTIONS:
         table = values.get(name, {})

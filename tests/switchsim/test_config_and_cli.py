@@ -84,3 +84,12 @@ def test_help_lists_commands(capsys):
     assert e.value.code == 0
     text = capsys.readouterr().out
     assert "run" in text and "bench" in text
+
+
+def test_shipped_default_toml_is_the_defaults():
+    import pathlib
+
+    import switchsim
+
+    path = pathlib.Path(switchsim.__file__).parent / "default.toml"
+    assert config.load(path) == config.Config()
