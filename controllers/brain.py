@@ -91,12 +91,16 @@ class Brain:
         own_age = belief.age if belief is not None else math.inf
         self.model.update_own(t, obs.pose, ball, ball_age=own_age if ball is not None else 0.0,
                               ball_confidence=belief.confidence if ball is not None else None)
+        heard = False
         for message in obs.messages:
-            self.model.ingest(message, t)
+            heard |= self.model.ingest(message, t)
         message = None
         if self.model.broadcast_due(t):
-            self.role = self.model.decide(t)
             message = self.model.make_message(t)
+        if message is not None or heard:
+            # Decide on every message round, sent or heard: robots holding the same messages
+            # compute the same allocation, so they agree as soon as the news has spread.
+            self.role = self.model.decide(t)
         if obs.penalised:
             self.walk.reset()
             return Action(ctrl=self.walk.stand_targets(), message=None, role=self.role, ball=ball)

@@ -126,6 +126,7 @@ class WorldModel:
         self._own_ball_conf = 0.0
         self._own_ball_distance = math.inf
         self._seq = 0
+        self._last_sent: CoordinationMessage | None = None
         self._next_send = float(send_phase)
         self._supporter_side: int | None = None
 
@@ -177,6 +178,7 @@ class WorldModel:
                 ball_age=age if self._own_ball is not None else math.inf,
                 ball_confidence=self._own_ball_conf, ball_distance=self._own_ball_distance, role=self.role)
         self._seq = (self._seq + 1) % (1 << 32)
+        self._last_sent = msg
         return msg
 
     def ingest(self, message: CoordinationMessage, now: float) -> bool:
@@ -205,10 +207,20 @@ class WorldModel:
         if self._own_time is None:
             raise RuntimeError(f"player {self.player}: update_own() before decide()")
         cfg = self.config
-        age = self._own_age(now)
-        fresh = age <= cfg.ball_seen_timeout
-        rows = [RobotInput(self.player, self._own_pose, effective_ball_distance(self._own_ball_distance, age, cfg),
-                           self._own_ball if fresh else None, self.role)]
+        if self._last_sent is not None:
+            # Its own row as it broadcast it (DESIGN.md §6: "D(i, ball) is robot i's own ball distance
+            # as it broadcast it"), so that teammates who heard the same messages compute the same
+            # matrix and agree; the role in it is the one it held when it sent.
+            m = self._last_sent
+            age = m.ball_age + max(0.0, now - m.send_time)
+            rows = [RobotInput(self.player, m.pose, effective_ball_distance(m.ball_distance, age, cfg),
+                               m.ball if age <= cfg.ball_seen_timeout else None, self.role)]
+        else:
+            age = self._own_age(now)
+            fresh = age <= cfg.ball_seen_timeout
+            rows = [RobotInput(self.player, self._own_pose,
+                               effective_ball_distance(self._own_ball_distance, age, cfg),
+                               self._own_ball if fresh else None, self.role)]
         for p, m in self.teammates(now).items():
             age = m.ball_age + max(0.0, now - m.send_time)
             fresh = age <= cfg.ball_seen_timeout

@@ -21,7 +21,9 @@ def test_switch_gives_one_role_each_and_broadcasts_at_5_hz():
     sent = m.radio.counters("blue").sent
     assert 4 * 5 * 5 - 4 <= sent <= 4 * 5 * 5 + 4  # Four robots, 5 Hz, 5 s.
     s = m.summary()
-    assert s["seconds_multiple_strikers"]["blue"] == 0.0
+    # Only the start-up, before a robot has heard its teammates (alone, it is the striker), may
+    # see two strikers: a tick or a few.
+    assert s["seconds_multiple_strikers"]["blue"] <= 0.1
 
 
 def test_noswitch_makes_every_field_player_a_striker():
