@@ -1,0 +1,204 @@
+"""Fall detection from the trunk's orientation, and a scripted get-up in joint space.
+
+Pure numpy (no MuJoCo): `GetUp.step` takes the trunk's orientation (the
+`trunk_quat` sensor, w x y z) and returns joint targets while the robot is
+down, or None while it is upright and the walk is in charge.
+
+States (`GetUp.state`):
+    "upright": the trunk's tilt (angle between its z axis and the vertical)
+        is below the fall threshold; the caller walks.
+    "fallen": the tilt exceeded the threshold (60° by default). Entering this
+        state is one fall: `fall_count` goes up by one and `just_fell` is True
+        for that tick only, so the match loop can log one event per fall. The
+        robot holds its last joint targets for `SETTLE_TIME` while it comes to rest.
+    "getting_up": a scripted sequence of joint-space keyframes is playing.
+        When it ends the tilt is checked: below `upright_tilt` the state
+        returns to "upright" (`just_recovered` is True for that tick; reset
+        the walk then), otherwise the sequence is chosen again and retried,
+        without counting another fall.
+
+The get-up from a side (the common case after a trot falls over): the legs of
+the lower side swing over the robot's back and abduct into the floor, which
+rolls the trunk onto its belly (a ground push on the back side of the trunk is
+the only lever that turns it that way); then a crouch with the paws under the
+body, then the walk's standing pose. A robot lying on its nose or tail first
+tips onto a side and is caught by a retry. Lying flat on its back is handled
+by trying to lever it onto a side (alternating sides on each retry); in this
+model that does NOT yet succeed — the state stays "getting_up" and
+`GetUp.attempts` grows — so the match loop should treat a long "getting_up"
+as a robot needing the referee's help.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from models.ers7 import constants as c
+
+FALL_TILT = math.radians(60.0)  # Radians: a tilt beyond this is a fall.
+UPRIGHT_TILT = math.radians(25.0)  # Radians: after a get-up, below this counts as standing.
+SETTLE_TIME = 0.4  # Seconds to lie still after a fall before getting up.
+
+_LEFT = np.array([1.0, 0.0, 1.0, 0.0])  # LEGS order: fl, fr, hl, hr.
+_RIGHT = 1.0 - _LEFT
+_FRONT = np.array([1.0, 1.0, 0.0, 0.0])
+_HIND = 1.0 - _FRONT
+_HEAD_DOWN = np.array([-1.3, 0.0, 0.7])  # Neck tilted fully forward: flattens a robot lying on its back.
+_HEAD_NEUTRAL = np.zeros(3)
+
+
+def _legs(rot: np.ndarray, abd: np.ndarray, knee: np.ndarray, head: np.ndarray = _HEAD_NEUTRAL) -> np.ndarray:
+    """15 joint targets from per-leg (4,) rotator, abductor and knee angles and 3 head angles."""
+    return np.concatenate([np.stack([rot, abd, knee], axis=-1).ravel(), head])
+
+
+def trunk_up_vector(quat: np.ndarray) -> np.ndarray:
+    """The world's up direction expressed in the trunk frame, from a w-x-y-z quaternion."""
+    w, x, y, z = (float(v) for v in quat)
+    # Third row of the rotation matrix (trunk -> world): world z in trunk coordinates.
+    return np.array([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
+
+
+def tilt_angle(quat: np.ndarray) -> float:
+    """Angle (radians) between the trunk's z axis and the vertical."""
+    return math.acos(max(-1.0, min(1.0, trunk_up_vector(quat)[2])))
+
+
+def roll_pitch(quat: np.ndarray) -> tuple[float, float]:
+    """The trunk's roll (positive: left side up) and pitch (positive: nose down), radians."""
+    w, x, y, z = (float(v) for v in quat)
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    return roll, pitch
+
+
+def yaw_angle(quat: np.ndarray) -> float:
+    """The trunk's heading (radians, counter-clockwise from world x)."""
+    w, x, y, z = (float(v) for v in quat)
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+class GetUp:
+    """Fall detector and get-up sequencer for one robot.
+
+    Args:
+        stand_targets: the 15 joint targets of the standing pose the sequence
+            ends in (use `OmniWalk.stand_targets()`, so the walk takes over smoothly).
+        control_dt: seconds between `step` calls.
+        fall_tilt: tilt (radians) beyond which the robot has fallen.
+        upright_tilt: tilt (radians) below which a finished get-up counts as success.
+    """
+
+    def __init__(self, stand_targets: np.ndarray, control_dt: float = 0.008,
+                 fall_tilt: float = FALL_TILT, upright_tilt: float = UPRIGHT_TILT):
+        stand_targets = np.asarray(stand_targets, dtype=float)
+        if stand_targets.shape != (c.NUM_ACTUATORS,):
+            raise ValueError(f"stand_targets must have {c.NUM_ACTUATORS} entries, got shape {stand_targets.shape}")
+        if not 0 < upright_tilt < fall_tilt < math.pi:
+            raise ValueError(f"need 0 < upright_tilt ({upright_tilt}) < fall_tilt ({fall_tilt}) < pi")
+        self.stand = stand_targets.copy()
+        self.control_dt = control_dt
+        self.fall_tilt = fall_tilt
+        self.upright_tilt = upright_tilt
+        self.fall_count = 0
+        self.attempts = 0  # Get-up sequences started since the last fall.
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to "upright" (e.g. after the referee puts the robot back on its feet)."""
+        self.state = "upright"
+        self.just_fell = False
+        self.just_recovered = False
+        self._timer = 0.0
+        self._keys: list[tuple[float, np.ndarray]] = []
+        self._key_index = 0
+        self._from = self.stand.copy()
+        self._target = self.stand.copy()
+
+    @property
+    def down(self) -> bool:
+        """True while fallen or getting up (the walk must not run)."""
+        return self.state != "upright"
+
+    def step(self, trunk_quat: np.ndarray, current_targets: np.ndarray | None = None) -> np.ndarray | None:
+        """Advance one control tick.
+
+        Args:
+            trunk_quat: the trunk's orientation in the world, w x y z.
+            current_targets: the joint targets sent last tick (the sequence
+                starts from them); None uses the standing pose.
+
+        Returns:
+            15 joint targets while fallen or getting up; None while upright.
+        """
+        self.just_fell = False
+        self.just_recovered = False
+        tilt = tilt_angle(trunk_quat)
+        if self.state == "upright":
+            if tilt <= self.fall_tilt:
+                return None
+            self.state = "fallen"
+            self.just_fell = True
+            self.fall_count += 1
+            self.attempts = 0
+            self._timer = 0.0
+            start = self.stand if current_targets is None else np.asarray(current_targets, dtype=float)
+            self._from = start.copy()
+            self._target = start.copy()
+        self._timer += self.control_dt
+        if self.state == "fallen":
+            if self._timer >= SETTLE_TIME:
+                self._begin(trunk_quat)
+            return self._target.copy()
+        # getting_up: play the keyframes, each eased in over its first 60 %.
+        duration, key = self._keys[self._key_index]
+        a = min(1.0, self._timer / max(duration * 0.6, 1e-9))
+        out = self._from + (key - self._from) * (0.5 - 0.5 * math.cos(math.pi * a))
+        if self._timer >= duration:
+            self._key_index += 1
+            self._from = key.copy()
+            self._timer = 0.0
+            if self._key_index >= len(self._keys):
+                if tilt < self.upright_tilt:
+                    self.state = "upright"
+                    self.just_recovered = True
+                else:
+                    self._begin(trunk_quat)
+        self._target = out
+        return out
+
+    # --- The sequences -----------------------------------------------------------
+
+    def _begin(self, trunk_quat: np.ndarray) -> None:
+        """Choose and start a get-up sequence for the way the robot lies now."""
+        self.state = "getting_up"
+        self.attempts += 1
+        self._timer = 0.0
+        self._key_index = 0
+        self._from = self._target.copy()
+        up = trunk_up_vector(trunk_quat)
+        if up[2] < -0.7:
+            self._keys = self._from_back(left_push=(self.attempts % 2 == 1))
+        else:
+            # The world's up is +y in the trunk frame when the robot lies on its right side.
+            self._keys = self._from_side(down_left=up[1] < 0)
+
+    def _from_side(self, down_left: bool) -> list[tuple[float, np.ndarray]]:
+        down = _LEFT if down_left else _RIGHT
+        up = 1.0 - down
+        over_back = down * (_FRONT * 2.0 - _HIND * 2.0)  # Rotators: the lower legs reach over the back.
+        reach = _legs(over_back, np.zeros(4), up * 1.2)
+        push = _legs(over_back, down * 1.5, up * 1.2)  # Abduct them into the floor: the trunk rolls belly-down.
+        crouch = _legs(_FRONT * 0.3 + _HIND * 0.6, np.full(4, 0.1), np.full(4, 1.5))
+        return [(0.5, reach), (0.5, push), (0.5, crouch), (0.6, self.stand)]
+
+    def _from_back(self, left_push: bool) -> list[tuple[float, np.ndarray]]:
+        side = _LEFT if left_push else _RIGHT
+        other = 1.0 - side
+        rot = side * (_FRONT * 2.25 - _HIND * 2.25)
+        flatten = _legs(np.zeros(4), np.zeros(4), np.full(4, 1.2), _HEAD_DOWN)
+        reach = _legs(rot, side * 0.3 + other * 1.5, side * 0.4, _HEAD_DOWN)
+        lever = _legs(rot, side * 1.5 + other * 1.5, side * 0.4, _HEAD_DOWN)
+        return [(0.3, flatten), (0.4, reach), (0.3, lever), (0.4, lever)]

@@ -1,0 +1,112 @@
+"""A minimal closed loop for one ERS-7 in MuJoCo: sensors in, walk/get-up targets out.
+
+Used by the tests in `tests/controllers/` and by `switchsim bench gait`; the
+match loop in `switchsim/` has its own per-robot loop and uses the same
+pieces (`OmniWalk`, `GetUp`). The robot is moved only through `MjData.ctrl`
+(the position actuators); nothing here sets forces or positions of the trunk
+after `reset`.
+
+Physics at the model's timestep (2 ms), control every `CONTROL_SUBSTEPS`
+steps (125 Hz).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from controllers.getup import GetUp, roll_pitch, yaw_angle
+from controllers.walk import OmniWalk, STOP, WalkCommand
+from models.ers7 import constants as c
+
+CONTROL_SUBSTEPS = 4  # Physics steps per control tick: 4 × 2 ms = 8 ms (125 Hz).
+
+
+class RobotSim:
+    """One robot (the free body `trunk`) in a MuJoCo model, driven by an `OmniWalk` and a `GetUp`.
+
+    Args:
+        model: a model containing the ERS-7 (names as in `models.ers7.constants`,
+            no prefix); `models/ers7/scene.xml` when None.
+        walk: the walk; a default `OmniWalk` when None.
+        yaw_loop, balance: feed the gyro's yaw rate / the trunk's roll and pitch to the walk.
+    """
+
+    def __init__(self, model: mujoco.MjModel | None = None, walk: OmniWalk | None = None,
+                 yaw_loop: bool = True, balance: bool = False):
+        self.model = model if model is not None else mujoco.MjModel.from_xml_path(str(c.SCENE_XML))
+        self.data = mujoco.MjData(self.model)
+        self.walk = walk or OmniWalk(control_dt=CONTROL_SUBSTEPS * self.model.opt.timestep)
+        self.getup = GetUp(self.walk.stand_targets(), control_dt=self.walk.control_dt)
+        self.yaw_loop = yaw_loop
+        self.balance = balance
+        self._act = np.array([self.model.actuator(name).id for name in c.ACTUATORS])
+        self._gyro = self.model.sensor(c.TRUNK_GYRO_SENSOR)
+        self._quat = self.model.sensor(c.TRUNK_QUAT_SENSOR)
+        self._root_qpos = self.model.jnt_qposadr[self.model.joint(c.FREE_JOINT).id]
+        self.reset()
+
+    def reset(self, pose: tuple[float, float, float] = (0.0, 0.0, 0.0), settle: float = 0.3,
+              before_settle=None) -> None:
+        """Put the robot in the `home` keyframe at world (x, y, heading) and let it settle.
+
+        `before_settle(model, data)`, if given, runs after the keyframe reset and
+        before the settling steps (to place other bodies, e.g. a ball).
+        """
+        m, d = self.model, self.data
+        key = m.key(c.HOME_KEYFRAME).id
+        mujoco.mj_resetDataKeyframe(m, d, key)
+        a = self._root_qpos
+        d.qpos[a] = pose[0]
+        d.qpos[a + 1] = pose[1]
+        d.qpos[a + 3:a + 7] = (math.cos(pose[2] / 2), 0.0, 0.0, math.sin(pose[2] / 2))
+        self.walk.reset()
+        self.getup.reset()
+        self.ctrl = self.walk.stand_targets()
+        d.ctrl[self._act] = self.ctrl
+        if before_settle is not None:
+            before_settle(m, d)
+        mujoco.mj_forward(m, d)
+        self.run(STOP, settle)
+
+    @property
+    def quat(self) -> np.ndarray:
+        adr = self._quat.adr[0]
+        return self.data.sensordata[adr:adr + 4].copy()
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        """World (x, y, heading) of the trunk (ground truth)."""
+        a = self._root_qpos
+        q = self.data.qpos[a + 3:a + 7]
+        return float(self.data.qpos[a]), float(self.data.qpos[a + 1]), yaw_angle(q)
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def tick(self, command: WalkCommand = STOP, head: np.ndarray | None = None) -> np.ndarray:
+        """One control tick: choose targets (get-up if down, else the walk), then step the physics."""
+        quat = self.quat
+        targets = self.getup.step(quat, self.ctrl)
+        if targets is None:
+            roll, pitch = roll_pitch(quat)
+            gz = float(self.data.sensordata[self._gyro.adr[0] + 2])
+            targets = self.walk.step(command, head=head,
+                                     roll=roll if self.balance else 0.0,
+                                     pitch=pitch if self.balance else 0.0,
+                                     yaw_rate=gz if self.yaw_loop else None)
+        elif self.getup.just_fell:
+            self.walk.reset()
+        self.ctrl = targets
+        self.data.ctrl[self._act] = targets
+        for _ in range(CONTROL_SUBSTEPS):
+            mujoco.mj_step(self.model, self.data)
+        return targets
+
+    def run(self, command: WalkCommand, seconds: float) -> None:
+        """Hold one command for `seconds` of simulated time."""
+        for _ in range(int(round(seconds / (CONTROL_SUBSTEPS * self.model.opt.timestep)))):
+            self.tick(command)

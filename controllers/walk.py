@@ -1,0 +1,256 @@
+"""The omnidirectional walk: a velocity command in, 15 joint targets out, at the control rate.
+
+`OmniWalk` is the only stateful part of the gait. Each control tick it
+
+1. clamps the requested `WalkCommand` to the walk's speed limits (and to the
+   longest stroke the trot allows), then moves its current command toward it
+   no faster than the acceleration limits — which gives smooth starts and stops;
+2. advances the gait phase (only while walking);
+3. builds each paw's target from the trot's foot locus (`controllers.gait`)
+   for the current command, optionally leveled with the trunk IMU;
+4. solves the legs' inverse kinematics (`controllers.leg_kinematics`) and
+   returns the 12 leg angles plus the 3 head angles, in actuator order
+   (`models.ers7.constants.JOINTS`), for the position actuators.
+
+With a zero command it finishes the step it is in, puts every paw down on its
+neutral point and holds still. The robot moves only through these targets:
+nothing here touches the simulator.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from controllers import gait
+from controllers import leg_kinematics as lk
+from models.ers7 import constants as c
+
+CONTROL_DT = 0.008  # Seconds: 125 Hz, the ERS-7's motion frame rate (4 physics steps of 2 ms).
+_EPS = 1e-9
+
+HEAD_LOWER = np.array([c.JOINT_RANGES[j][0] for j in c.HEAD_JOINTS])  # Radians.
+HEAD_UPPER = np.array([c.JOINT_RANGES[j][1] for j in c.HEAD_JOINTS])  # Radians.
+DEFAULT_HEAD = np.array([0.0, 0.0, 0.0])  # Radians: neck upright, looking straight ahead.
+
+
+@dataclasses.dataclass(frozen=True)
+class WalkCommand:
+    """A body velocity in the robot's own (level) frame.
+
+    Attributes:
+        vx: forward speed, m/s (negative walks backward).
+        vy: sideways speed, m/s (positive to the robot's left).
+        omega: turn rate, rad/s (positive counter-clockwise seen from above).
+    """
+
+    vx: float = 0.0
+    vy: float = 0.0
+    omega: float = 0.0
+
+    def __post_init__(self):
+        for name in ("vx", "vy", "omega"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise ValueError(f"WalkCommand.{name} must be a finite number, got {value!r}")
+
+    @property
+    def is_zero(self) -> bool:
+        return abs(self.vx) < _EPS and abs(self.vy) < _EPS and abs(self.omega) < _EPS
+
+    def as_array(self) -> np.ndarray:
+        return np.array([self.vx, self.vy, self.omega])
+
+
+STOP = WalkCommand()
+
+
+@dataclasses.dataclass(frozen=True)
+class WalkLimits:
+    """How fast and how abruptly the walk may go. m/s, m/s², rad/s, rad/s².
+
+    Attributes:
+        max_forward, max_backward, max_sideways, max_turn: speed limits.
+        accel_linear: limit on the change of vx and vy.
+        accel_turn: limit on the change of omega.
+    """
+
+    # The walk achieves ~0.8 of a commanded straight speed (foot slip), ~all of a turn rate.
+    max_forward: float = 0.60
+    max_backward: float = 0.40
+    max_sideways: float = 0.40
+    max_turn: float = 3.0
+    accel_linear: float = 1.0
+    accel_turn: float = 8.0
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"WalkLimits.{field.name} must be a positive number, got {value!r}")
+
+    def clamp(self, command: WalkCommand) -> np.ndarray:
+        """The command as [vx, vy, omega], each within its speed limit."""
+        return np.array([
+            min(max(command.vx, -self.max_backward), self.max_forward),
+            min(max(command.vy, -self.max_sideways), self.max_sideways),
+            min(max(command.omega, -self.max_turn), self.max_turn),
+        ])
+
+
+@dataclasses.dataclass(frozen=True)
+class Balance:
+    """Closed-loop leveling from the trunk IMU: paws are raised or lowered in
+    proportion to the trunk's measured roll and pitch error, which turns the
+    trunk back toward the gait's nominal attitude. Gains in metres per radian.
+
+    The yaw loop keeps the turn rate the command asks for: it integrates the
+    difference between the commanded and the measured (gyro) yaw rate into a
+    heading error and adds `yaw_gain` times that error to the turn rate the
+    gait is driven with. It cancels the slow drift that the trot's left-right
+    asymmetry (fl+hr, then fr+hl) and foot slip cause.
+
+    Attributes:
+        roll_gain, pitch_gain: metres of paw height per radian of error.
+        max_offset: cap on each paw's correction, metres.
+        yaw_gain: 1/s; turn-rate correction per radian of heading error.
+        max_yaw_error: radians; the heading error is clipped to this.
+    """
+
+    roll_gain: float = 0.0
+    pitch_gain: float = 0.0
+    max_offset: float = 0.015
+    yaw_gain: float = 3.0
+    max_yaw_error: float = 0.3
+
+
+class OmniWalk:
+    """Omnidirectional trot driven by a `WalkCommand`, returning position-actuator targets.
+
+    Call `step(command)` once every control tick (`control_dt`, 8 ms by
+    default); it returns 15 joint targets in actuator order (12 leg angles in
+    LEGS order, then neck_tilt, head_pan, head_nod), which go straight into
+    `MjData.ctrl`.
+
+    Args:
+        params: the trot's shape (`gait.TrotParams`).
+        limits: speed and acceleration limits (`WalkLimits`).
+        control_dt: seconds between calls.
+        balance: optional IMU leveling gains (`Balance`); pass the trunk's
+            roll and pitch to `step` to use it.
+    """
+
+    def __init__(self, params: gait.TrotParams | None = None, limits: WalkLimits | None = None,
+                 control_dt: float = CONTROL_DT, balance: Balance | None = None):
+        if not (math.isfinite(control_dt) and 0 < control_dt <= 0.1):
+            raise ValueError(f"control_dt={control_dt!r} must be in (0, 0.1] seconds")
+        self.params = params or gait.TrotParams()
+        self.limits = limits or WalkLimits()
+        self.balance = balance or Balance()
+        self.control_dt = control_dt
+        self.reset()
+
+    # --- State ---------------------------------------------------------------
+
+    def reset(self, phase: float = 0.0) -> None:
+        """Stand still on the neutral stance with a zero command."""
+        self.phase = float(phase) % 1.0
+        self.velocity = np.zeros(3)  # The acceleration-limited command [vx, vy, omega] now in force.
+        self.walking = False
+        self.yaw_error = 0.0  # Radians: integrated (commanded - measured) yaw rate.
+        self.last_reachable = np.ones(len(c.LEGS), dtype=bool)
+        self.last_feet = self._feet(np.zeros((4, 2)), lift=0.0, roll=0.0, pitch=0.0)
+
+    @property
+    def command(self) -> WalkCommand:
+        """The command in force now (after the acceleration limits)."""
+        return WalkCommand(*map(float, self.velocity))
+
+    @property
+    def standing(self) -> bool:
+        """True while the feet are planted and the phase is frozen."""
+        return not self.walking
+
+    # --- The tick --------------------------------------------------------------
+
+    def step(self, command: WalkCommand = STOP, head: np.ndarray | None = None,
+             roll: float = 0.0, pitch: float = 0.0, yaw_rate: float | None = None) -> np.ndarray:
+        """Advance one control tick.
+
+        Args:
+            command: the requested body velocity.
+            head: neck_tilt, head_pan, head_nod targets in radians (clipped to
+                their ranges); None keeps the head straight.
+            roll, pitch: the trunk's measured roll (positive: left side up)
+                and pitch (positive: nose down), radians, for the optional
+                `Balance` correction.
+            yaw_rate: the trunk's measured yaw rate (gyro z), rad/s, for the
+                yaw loop; None leaves the walk open-loop in yaw.
+
+        Returns:
+            15 joint targets (radians) in actuator order.
+        """
+        target = self._feasible(self.limits.clamp(command))
+        dt = self.control_dt
+        max_dv = np.array([self.limits.accel_linear, self.limits.accel_linear, self.limits.accel_turn]) * dt
+        self.velocity = self.velocity + np.clip(target - self.velocity, -max_dv, max_dv)
+        self.velocity[np.abs(self.velocity) < 1e-6] = 0.0
+
+        moving = np.any(self.velocity != 0.0) or np.any(target != 0.0)
+        if moving:
+            self.walking = True
+        if self.walking:
+            new_phase = self.phase + dt / self.params.period
+            if not moving:
+                # Stop on the next half-period boundary: there every foot is on
+                # the ground (duty >= 0.5) and, with a zero stroke, on its neutral point.
+                boundary = math.floor(self.phase * 2.0 + 1.0) / 2.0
+                if new_phase >= boundary - 1e-12:
+                    new_phase = boundary
+                    self.walking = False
+            self.phase = new_phase % 1.0
+
+        drive = self.velocity.copy()
+        if yaw_rate is not None and self.walking and self.balance.yaw_gain > 0:
+            e = self.yaw_error + (self.velocity[2] - yaw_rate) * dt
+            self.yaw_error = float(np.clip(e, -self.balance.max_yaw_error, self.balance.max_yaw_error))
+            drive[2] += self.balance.yaw_gain * self.yaw_error
+        elif not self.walking:
+            self.yaw_error = 0.0
+        steps = gait.step_vectors(*drive, self.params)
+        feet = self._feet(steps, lift=1.0 if self.walking else 0.0, roll=roll, pitch=pitch)
+        self.last_feet = feet
+        ik = lk.inverse(feet)
+        self.last_reachable = ik.reachable
+        head = DEFAULT_HEAD if head is None else np.clip(np.asarray(head, dtype=float), HEAD_LOWER, HEAD_UPPER)
+        return np.concatenate([lk.leg_angles_to_ctrl(ik.q), head])
+
+    def stand_targets(self, head: np.ndarray | None = None) -> np.ndarray:
+        """The 15 joint targets of the neutral standing pose (no state change)."""
+        feet = self._feet(np.zeros((4, 2)), lift=0.0, roll=0.0, pitch=0.0)
+        head = DEFAULT_HEAD if head is None else np.clip(np.asarray(head, dtype=float), HEAD_LOWER, HEAD_UPPER)
+        return np.concatenate([lk.leg_angles_to_ctrl(lk.inverse(feet).q), head])
+
+    # --- Helpers -------------------------------------------------------------
+
+    def _feasible(self, v: np.ndarray) -> np.ndarray:
+        """Scale a command down uniformly so no foot's stroke exceeds max_step_length."""
+        stroke = gait.max_stroke(*v, self.params)
+        if stroke > self.params.max_step_length > 0:
+            v = v * (self.params.max_step_length / stroke)
+        return v
+
+    def _feet(self, steps: np.ndarray, lift: float, roll: float, pitch: float) -> np.ndarray:
+        """Trunk-frame paw targets for the current phase and strokes."""
+        phases = gait.leg_phases(self.phase)
+        level = gait.foot_locus(phases, steps, self.params, lift=lift)
+        b = self.balance
+        if b.roll_gain or b.pitch_gain:
+            pitch_error = pitch - self.params.body_pitch
+            # A paw on the low side is pushed down (its leg extended) to lift that side back up.
+            dz = (-b.roll_gain * roll * np.sign(level[:, 1])
+                  + b.pitch_gain * pitch_error * np.sign(level[:, 0]))
+            level[:, 2] -= np.clip(dz, -b.max_offset, b.max_offset)
+        return gait.level_to_trunk(level, self.params.body_pitch)

@@ -1,0 +1,226 @@
+"""A small Kalman filter over the ball's estimates, in the field frame (DESIGN.md §5).
+
+Pure numpy: no MuJoCo. One filter per robot, fed once per camera frame with
+that frame's estimate, or None when the ball was not seen:
+
+    ball = BallFilter()
+    belief = ball.update(t, estimate_or_none)     # t: game seconds
+    belief.state, belief.position, belief.age, belief.confidence
+
+State: position and velocity (x, y, vx, vy) in the field frame of the
+estimates (the team frame inside a brain). The model is constant velocity with
+rolling friction (velocity decays with a time constant) and white acceleration
+noise, which covers kicks. When the ball is not seen the filter only predicts,
+the covariance grows, and the belief ages: VISIBLE while it was seen within
+`visible_timeout`, RECENT until `recent_timeout`, then LOST. A measurement far
+outside the prediction (a gate on the Mahalanobis distance) is discarded once;
+several in a row, or any after the ball was LOST, restart the filter there — the
+ball was moved (kicked, or put back by the referee).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from perception.ball_estimate import BallEstimate
+
+
+class BallState(enum.Enum):
+    """How fresh a robot's ball belief is."""
+
+    VISIBLE = "visible"  # Seen within visible_timeout.
+    RECENT = "recent"  # Not seen for a while, position predicted.
+    LOST = "lost"  # Not seen for longer than recent_timeout, or never.
+
+
+@dataclasses.dataclass(frozen=True)
+class FilterConfig:
+    """Parameters of the ball filter (SI units).
+
+    Attributes:
+        visible_timeout: seconds without a detection that still count as VISIBLE
+            (a few frames at 30 Hz, so one missed frame does not flicker the state).
+        recent_timeout: seconds without a detection before the ball is LOST.
+        velocity_decay_time: seconds; time constant of the rolling ball's slowing down.
+        acceleration_sigma: m/s²; white-noise acceleration of the process model.
+        initial_speed_sigma: m/s; velocity uncertainty when the filter (re)starts.
+        gate: squared Mahalanobis distance beyond which a measurement is an outlier
+            (16: four standard deviations).
+        reset_after_outliers: consecutive outliers after which the filter restarts at the newest.
+        confidence_decay_time: seconds; the belief's confidence decays as exp(−age / this).
+        max_speed: m/s; the velocity estimate is clipped to it (a kicked ball is slower).
+    """
+
+    visible_timeout: float = 0.1
+    recent_timeout: float = 3.0
+    velocity_decay_time: float = 1.5
+    acceleration_sigma: float = 1.0
+    initial_speed_sigma: float = 0.5
+    gate: float = 16.0
+    reset_after_outliers: int = 2
+    confidence_decay_time: float = 2.0
+    max_speed: float = 4.0
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"FilterConfig.{field.name} must be a positive number, got {value!r}")
+        if not isinstance(self.reset_after_outliers, int):
+            raise ValueError(f"FilterConfig.reset_after_outliers must be an int, got {self.reset_after_outliers!r}")
+        if self.recent_timeout <= self.visible_timeout:
+            raise ValueError(f"FilterConfig.recent_timeout={self.recent_timeout} must exceed "
+                             f"visible_timeout={self.visible_timeout}")
+
+
+class BallBelief(NamedTuple):
+    """A robot's ball belief after a filter update.
+
+    Attributes:
+        state: VISIBLE, RECENT or LOST.
+        position: (2,) metres in the field frame, or None if the ball was never seen.
+            Kept (predicted) while RECENT and LOST: use `state` before trusting it.
+        velocity: (2,) m/s, or None.
+        covariance: (2, 2) m² of position, or None.
+        age: seconds since the last accepted detection (inf if never).
+        confidence: in [0, 1]: the last detection's, decaying with age; 0 when LOST.
+        last_seen: game time of the last accepted detection (nan if never).
+    """
+
+    state: BallState
+    position: np.ndarray | None
+    velocity: np.ndarray | None
+    covariance: np.ndarray | None
+    age: float
+    confidence: float
+    last_seen: float
+
+    @property
+    def known(self) -> bool:
+        """Whether the position is worth using (VISIBLE or RECENT)."""
+        return self.state is not BallState.LOST
+
+    def distance_from(self, x: float, y: float) -> float:
+        """Distance in metres from field point (x, y) to the believed ball (inf if never seen)."""
+        if self.position is None:
+            return math.inf
+        return float(math.hypot(self.position[0] - x, self.position[1] - y))
+
+
+class BallFilter:
+    """Kalman filter of one robot's ball, with VISIBLE / RECENT / LOST states.
+
+    Args:
+        config: the filter's parameters.
+
+    Deterministic: the result depends only on the sequence of (t, estimate).
+    """
+
+    def __init__(self, config: FilterConfig | None = None):
+        self.config = config or FilterConfig()
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the ball."""
+        self._x: np.ndarray | None = None  # (4,) x, y, vx, vy.
+        self._p: np.ndarray | None = None  # (4, 4).
+        self._t: float | None = None
+        self._last_seen = math.nan
+        self._confidence = 0.0
+        self._outliers = 0
+
+    def _start(self, estimate: BallEstimate) -> None:
+        s = self.config.initial_speed_sigma
+        self._x = np.array([estimate.field_xy[0], estimate.field_xy[1], 0.0, 0.0])
+        self._p = np.zeros((4, 4))
+        self._p[:2, :2] = estimate.covariance
+        self._p[2, 2] = self._p[3, 3] = s * s
+        self._outliers = 0
+
+    def _predict(self, dt: float) -> None:
+        if self._x is None or dt <= 0.0:
+            return
+        decay = math.exp(-dt / self.config.velocity_decay_time)
+        # Position integrates the decaying velocity exactly: ∫ v e^{−s/τ} ds.
+        gain = self.config.velocity_decay_time * (1.0 - decay)
+        f = np.array([[1.0, 0.0, gain, 0.0],
+                      [0.0, 1.0, 0.0, gain],
+                      [0.0, 0.0, decay, 0.0],
+                      [0.0, 0.0, 0.0, decay]])
+        q = self.config.acceleration_sigma ** 2
+        # Discrete white-noise acceleration, per axis: [[dt⁴/4, dt³/2], [dt³/2, dt²]] · σa².
+        q_pos, q_cross, q_vel = dt ** 4 / 4 * q, dt ** 3 / 2 * q, dt ** 2 * q
+        qm = np.array([[q_pos, 0.0, q_cross, 0.0],
+                       [0.0, q_pos, 0.0, q_cross],
+                       [q_cross, 0.0, q_vel, 0.0],
+                       [0.0, q_cross, 0.0, q_vel]])
+        self._x = f @ self._x
+        self._p = f @ self._p @ f.T + qm
+
+    def _correct(self, estimate: BallEstimate) -> bool:
+        """Fold a measurement in; False if it was gated out."""
+        h = np.zeros((2, 4))
+        h[0, 0] = h[1, 1] = 1.0
+        innovation = np.asarray(estimate.field_xy, dtype=float) - self._x[:2]
+        s = self._p[:2, :2] + np.asarray(estimate.covariance, dtype=float)
+        s_inv = np.linalg.inv(s)
+        if float(innovation @ s_inv @ innovation) > self.config.gate:
+            return False
+        k = self._p @ h.T @ s_inv
+        self._x = self._x + k @ innovation
+        self._p = (np.eye(4) - k @ h) @ self._p
+        self._p = 0.5 * (self._p + self._p.T)  # Keep it symmetric against round-off.
+        speed = math.hypot(self._x[2], self._x[3])
+        if speed > self.config.max_speed:
+            self._x[2:] *= self.config.max_speed / speed
+        return True
+
+    def update(self, t: float, estimate: BallEstimate | None) -> BallBelief:
+        """Advance to game time `t` (seconds, non-decreasing) and fold in this frame's estimate (or None)."""
+        if self._t is not None and t < self._t:
+            raise ValueError(f"time went backward: t={t} < previous {self._t}")
+        dt = 0.0 if self._t is None else t - self._t
+        self._t = t
+        self._predict(dt)
+        if estimate is not None:
+            if self._x is None or self.age(t) > self.config.recent_timeout:
+                self._start(estimate)
+                accepted = True
+            else:
+                accepted = self._correct(estimate)
+                if not accepted:
+                    self._outliers += 1
+                    if self._outliers >= self.config.reset_after_outliers:
+                        self._start(estimate)
+                        accepted = True
+            if accepted:
+                self._outliers = 0
+                self._last_seen = t
+                self._confidence = float(estimate.confidence)
+        return self.belief(t)
+
+    def age(self, t: float) -> float:
+        """Seconds from the last accepted detection to `t` (inf if never seen)."""
+        return math.inf if math.isnan(self._last_seen) else max(0.0, t - self._last_seen)
+
+    def belief(self, t: float | None = None) -> BallBelief:
+        """The belief at the last update's time (or at `t`, for age and state only; no prediction)."""
+        t = self._t if t is None else t
+        if self._x is None or t is None:
+            return BallBelief(BallState.LOST, None, None, None, math.inf, 0.0, math.nan)
+        age = self.age(t)
+        if age <= self.config.visible_timeout:
+            state = BallState.VISIBLE
+        elif age <= self.config.recent_timeout:
+            state = BallState.RECENT
+        else:
+            state = BallState.LOST
+        confidence = 0.0 if state is BallState.LOST else \
+            self._confidence * math.exp(-age / self.config.confidence_decay_time)
+        return BallBelief(state, self._x[:2].copy(), self._x[2:].copy(), self._p[:2, :2].copy(),
+                          age, confidence, self._last_seen)
