@@ -57,6 +57,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return EXIT_OK if summary.get("complete") else EXIT_FAILED
 
 
+def _cmd_scenario(args: argparse.Namespace) -> int:
+    from switchsim import match, scenario
+
+    sc = scenario.load(args.file)
+    summary = match.run(sc.config, out_dir=args.out, progress=not args.quiet, scenario=sc)
+    if not args.quiet:
+        print(match.format_summary(summary, args.out))
+    return EXIT_OK if summary.get("complete") else EXIT_FAILED
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     return args.bench_run(args)
 
@@ -78,6 +88,13 @@ def build_parser() -> argparse.ArgumentParser:
                      help="write a sample of each robot's head-camera frames as PNG, detections drawn")
     run.add_argument("--quiet", action="store_true", help="no progress bar and no summary on screen")
     run.set_defaults(func=_cmd_run)
+
+    scen = sub.add_parser("scenario", help="play a scripted match from a TOML file",
+                          description="Play a match with timed, scripted actions (README, 'Scenarios').")
+    scen.add_argument("file", metavar="FILE.toml", help="the scenario (see scenarios/ for examples)")
+    scen.add_argument("--out", metavar="DIR", default="runs/scenario", help="output folder (default runs/scenario)")
+    scen.add_argument("--quiet", action="store_true", help="no progress bar and no summary on screen")
+    scen.set_defaults(func=_cmd_scenario)
 
     bench = sub.add_parser("bench", help="benchmarks that measure and print (no assertions)")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH")

@@ -120,6 +120,16 @@ class Match:
         self.world.place_robot(self.data, self.robots[i].slot, (x, y, heading))
         self.brains[i].reset()
 
+    def off_field_position(self, i: int) -> tuple[float, float, float]:
+        """Where penalised robot i waits, out of play."""
+        return referee_lib.off_field_position(i, self.dims)
+
+    def kill(self, i: int) -> None:
+        """Scenario: robot i stops for good — no brain, no messages; its servos hold the standing pose."""
+        self.dead.add(i)
+        self.data.ctrl[self.robots[i].ctrl] = self.world.home.ctrl
+        self.actions[i] = None
+
     def kickoff(self) -> None:
         """Referee: every robot to its kick-off pose and the ball to the centre spot."""
         for team in ("blue", "red"):
@@ -201,7 +211,7 @@ class Match:
                 self.stats.on_restart(t)
             elif d.kind == "penalty" and d.fields["applied"]:
                 i = self.names.index(d.fields["robot"])
-                self.place_robot(i, *referee_lib.off_field_position(i, self.dims))
+                self.place_robot(i, *self.off_field_position(i))
             elif d.kind == "unpenalise":
                 i = self.names.index(d.fields["robot"])
                 r = self.robots[i]

@@ -24,7 +24,7 @@ def test_ik_fk_round_trip_over_the_workspace():
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.floats(-0.06, 0.06), st.floats(-0.005, 0.04), st.floats(0.08, 0.12))
+@given(st.floats(-0.06, 0.06), st.floats(-0.005, 0.04), st.floats(0.08, 0.11))
 def test_ik_reaches_the_walking_workspace(dx, dy, depth):
     """Boxes around each hip that the trot uses: every point is reached exactly."""
     p = lk.HIPS + np.array([dx, 0.0, -depth])

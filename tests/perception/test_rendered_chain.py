@@ -172,7 +172,10 @@ def _sample_views(scene: HeadScene, rng, n: int, max_distance: float):
 
 
 def test_chain_errors_within_the_targets(scene, detector):
-    """DESIGN §6: detection ≥ 95 % within 2 m; median distance error ≤ 10 % within 1.5 m; median bearing ≤ 2°."""
+    """DESIGN §6: detection ≥ 95 % within 2 m, median distance error ≤ 10 % within 1.5 m, median bearing ≤ 2°.
+
+    Here, with exact joint readings and trunk pose, the chain must do far better.
+    """
     rng = np.random.default_rng(2024)
     distance_errors, bearing_errors, found = [], [], 0
     views = _sample_views(scene, rng, 40, max_distance=2.0)
@@ -247,7 +250,8 @@ def test_blindfolded_robot_never_sees_a_ball(scene, detector):
             assert not detector.mask(image).any()
             frames += 1
             # Count the frames where something other than carpet and sky is in sight.
-            carpet_or_sky = (image[..., 1] >= image[..., 0]) & (image[..., 1] >= image[..., 2]) | (image.max(axis=2) < 30)
+            greenish = (image[..., 1] >= image[..., 0]) & (image[..., 1] >= image[..., 2])
+            carpet_or_sky = greenish | (image.max(axis=2) < 30)
             busy += np.count_nonzero(~carpet_or_sky) > 100
     print(f"{busy} of {frames} frames with distractors in sight")
     assert busy >= frames // 2

@@ -114,6 +114,8 @@ def test_bad_arguments():
         HeadCameras(model, ["nope"])
     with pytest.raises(ValueError, match="no cameras"):
         HeadCameras(mujoco.MjModel.from_xml_string("<mujoco/>"))
+    with pytest.raises(ValueError, match="duplicates"):
+        HeadCameras(model, ["overview", "overview"])
     with pytest.raises(ValueError, match="fps"):
         HeadCameras(model, fps=0)
     with HeadCameras(model, ["overview"]) as cameras:

@@ -1,0 +1,193 @@
+"""Scripted matches: timed actions on top of an ordinary match (`switchsim scenario FILE.toml`).
+
+A scenario file is a configuration file (sections `[match]`, `[radio]`,
+`[coordination]`, all optional) plus a list of `[[action]]` tables, each with
+a game time `t` (seconds, non-decreasing down the file) and a verb `do`:
+
+| do            | fields                      | what happens |
+|---------------|-----------------------------|--------------|
+| `place_ball`  | `x`, `y`                    | referee puts the ball there, at rest (world frame) |
+| `hold`        | `robot`                     | the robot's trunk is fixed where it stands; its legs still move (the paper's robots "held in boxes") |
+| `release`     | `robot`                     | ends a hold |
+| `place_robot` | `robot`, `x`, `y`, `heading`| referee stands the robot there (world frame, heading in radians) |
+| `penalise`    | `robot`, `duration` (30)    | referee takes it off the field for `duration` s, then returns it |
+| `kill`        | `robot`                     | it stops moving and sending, for good |
+| `radio`       | `loss`, `latency_s`, `jitter_s`, `burst_length` (any) | the radio's settings change |
+| `end`         |                             | the match ends here |
+
+`robot` is a name like "blue/2". The file is checked whole before the match
+starts: an unknown verb or field, a missing field, a robot that is not in the
+match, a time out of order or past the match's end is a `ScenarioError`
+naming it (exit status 2 on the command line).
+
+Holding a trunk and the referee's placements are the only teleports.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import pathlib
+from typing import Any
+
+from switchsim import config as cfg
+
+_VERBS = {
+    "place_ball": ({"x", "y"}, set()),
+    "hold": ({"robot"}, set()),
+    "release": ({"robot"}, set()),
+    "place_robot": ({"robot", "x", "y", "heading"}, set()),
+    "penalise": ({"robot"}, {"duration"}),
+    "kill": ({"robot"}, set()),
+    "radio": (set(), {"loss", "latency_s", "jitter_s", "burst_length"}),
+    "end": (set(), set()),
+}
+
+
+class ScenarioError(cfg.ConfigError):
+    """A scenario file is wrong; the message names the action and the value."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Action:
+    t: float
+    do: str
+    args: dict[str, Any]
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """A configuration and its timed actions, validated."""
+
+    config: cfg.Config
+    actions: tuple[Action, ...]
+
+    def play(self, match, progress: bool = False) -> None:
+        """Play `match` (built from `self.config`) with the actions applied as their times come."""
+        pending = list(self.actions)
+        duration = self.config.match.duration_s
+        stop = {"end": False}
+
+        def before_tick(m) -> None:
+            while pending and pending[0].t <= m.data.time + 1e-9:
+                action = pending.pop(0)
+                if action.do == "end":
+                    stop["end"] = True
+                    return
+                _apply(m, action)
+
+        dt = match.config.match.control_every * match.model.opt.timestep
+        bar = None
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=round(duration), unit="game s", desc="scenario", leave=False)
+        shown = 0
+        for _ in range(int(round(duration / dt))):
+            before_tick(match)
+            if stop["end"]:
+                break
+            match.tick()
+            if bar is not None and int(match.data.time) > shown:
+                bar.update(int(match.data.time) - shown)
+                shown = int(match.data.time)
+        if bar is not None:
+            bar.close()
+
+
+def _apply(match, action: Action) -> None:
+    a, t = action.args, match.data.time
+    match.events.add(t, "scenario", do=action.do, **a)
+    if action.do == "place_ball":
+        match.place_ball(float(a["x"]), float(a["y"]))
+        return
+    if action.do == "radio":
+        match.radio.config = dataclasses.replace(match.radio.config, **a)
+        return
+    i = match.names.index(a["robot"])
+    r = match.robots[i]
+    if action.do == "hold":
+        match.held[i] = match.data.qpos[r.root_qpos:r.root_qpos + 7].copy()
+    elif action.do == "release":
+        match.held.pop(i, None)
+    elif action.do == "place_robot":
+        match.place_robot(i, float(a["x"]), float(a["y"]), float(a["heading"]))
+        if i in match.held:
+            match.held[i] = match.data.qpos[r.root_qpos:r.root_qpos + 7].copy()
+    elif action.do == "penalise":
+        duration = float(a.get("duration", 30.0))
+        match.referee.penalised_until[i] = t + duration
+        match.events.add(t, "penalty", robot=a["robot"], offence="scenario", applied=True, duration=duration)
+        match.place_robot(i, *match.off_field_position(i))
+    elif action.do == "kill":
+        match.kill(i)
+
+
+def parse(values: dict[str, Any], where: str = "scenario") -> Scenario:
+    """A `Scenario` from a parsed TOML document; raises ScenarioError naming what is wrong."""
+    values = dict(values)
+    raw_actions = values.pop("action", [])
+    try:
+        config = cfg.from_dict(values)
+    except cfg.ConfigError as e:
+        raise ScenarioError(f"{where}: {e}") from None
+    if not isinstance(raw_actions, list):
+        raise ScenarioError(f"{where}: 'action' must be a list of [[action]] tables")
+    mc = config.match
+    robots = {f"blue/{p}" for p in range(1, mc.team_size + 1)}
+    if mc.opponents != "none":
+        robots |= {f"red/{p}" for p in range(1, mc.team_size + 1)}
+    actions = []
+    last_t = 0.0
+    for k, raw in enumerate(raw_actions, start=1):
+        label = f"{where}: action {k}"
+        if not isinstance(raw, dict):
+            raise ScenarioError(f"{label} must be a table")
+        raw = dict(raw)
+        do = raw.pop("do", None)
+        t = raw.pop("t", None)
+        if do not in _VERBS:
+            raise ScenarioError(f"{label}: do={do!r} is not one of {', '.join(_VERBS)}")
+        label += f" ({do})"
+        if not isinstance(t, (int, float)) or isinstance(t, bool) or not math.isfinite(t) or t < 0:
+            raise ScenarioError(f"{label}: t={t!r} must be a non-negative number of seconds")
+        if t < last_t:
+            raise ScenarioError(f"{label}: t={t} comes before the previous action's t={last_t}; "
+                                "list actions in time order")
+        if t > mc.duration_s:
+            raise ScenarioError(f"{label}: t={t} is after the match's end ({mc.duration_s:g} s)")
+        required, optional = _VERBS[do]
+        missing = sorted(required - set(raw))
+        unknown = sorted(set(raw) - required - optional)
+        if missing:
+            raise ScenarioError(f"{label}: missing {', '.join(missing)}")
+        if unknown:
+            raise ScenarioError(f"{label}: unknown field(s) {', '.join(unknown)}")
+        for key, value in raw.items():
+            if key == "robot":
+                if value not in robots:
+                    raise ScenarioError(f"{label}: robot={value!r} is not in this match "
+                                        f"(robots: {', '.join(sorted(robots))})")
+            elif not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
+                raise ScenarioError(f"{label}: {key}={value!r} must be a number")
+        if do == "radio":
+            try:
+                dataclasses.replace(config.radio, **raw)
+            except ValueError as e:
+                raise ScenarioError(f"{label}: {e}") from None
+        actions.append(Action(float(t), do, raw))
+        last_t = float(t)
+    return Scenario(config, tuple(actions))
+
+
+def load(path: str | pathlib.Path) -> Scenario:
+    """Read and validate a scenario file."""
+    path = pathlib.Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {e.strerror}") from None
+    try:
+        values = cfg.tomllib.loads(text)
+    except cfg.tomllib.TOMLDecodeError as e:
+        raise ScenarioError(f"scenario file {str(path)!r} is not valid TOML: {e}") from None
+    return parse(values, str(path))
