@@ -45,3 +45,10 @@ def test_ball_rolled_into_goal_is_counted():
     assert goals and goals[0]["team"] == "blue"
     # Paper rules: the ball went back to the centre.
     assert np.hypot(*m.world.ball_position(m.data)[:2]) < 0.3
+
+
+@pytest.mark.slow
+def test_striker_scores_within_a_few_minutes_without_opponents():
+    m = match.Match(config.Config().replace(match={"minutes": 3, "perception": "global", "seed": 1}))
+    m.play()
+    assert m.score["blue"] >= 1, m.events.of_type("ball_out")

@@ -1,0 +1,62 @@
+"""The referee: out balls come back per the rule, penalties are detected and (league rules) applied."""
+
+import numpy as np
+
+from arena.dimensions import DEFAULT_FIELD
+from switchsim import config, match, referee
+
+
+def test_out_restart_position_follows_the_rule():
+    d = DEFAULT_FIELD
+    # Over the left side line near the centre, last touched by blue: 0.5 m inside, 1 m toward blue's goal (-x).
+    assert referee.out_restart_position(np.array([0.2, 1.9, 0.04]), "blue", d) == (0.2 - 1.0, d.half_width - 0.5)
+    # Last touched by red: 1 m toward red's goal (+x).
+    assert referee.out_restart_position(np.array([0.2, -1.9, 0.04]), "red", d) == (1.2, -(d.half_width - 0.5))
+    # Over an end line beside the goal: clamped inside the field.
+    x, y = referee.out_restart_position(np.array([2.8, 1.0, 0.04]), "blue", d)
+    assert x == d.half_length - 0.5 - 1.0 and y == 1.0
+
+
+def test_ball_out_is_put_back_in_a_match():
+    m = match.Match(config.Config().replace(match={"minutes": 1, "perception": "global"}))
+    m.place_ball(1.0, 1.85)
+    m.data.qvel[m.world.ball_qvel + 1] = 1.0  # Roll it over the side line.
+    m.play(1.5)
+    outs = m.events.of_type("ball_out")
+    assert outs and outs[0]["line"] == "side"
+    x, y = outs[0]["restart"]
+    assert abs(y) == DEFAULT_FIELD.half_width - 0.5
+
+
+def test_illegal_defender_counted_under_paper_rules_applied_under_league():
+    for rules, applied in (("paper", False), ("league", True)):
+        m = match.Match(config.Config().replace(match={"minutes": 1, "perception": "global", "rules": rules}))
+        i = m.names.index("blue/3")
+        m.place_robot(i, -2.4, 0.3, 0.0)  # Inside its own penalty area.
+        m.play(0.1)
+        calls = [e for e in m.events.of_type("penalty") if e["robot"] == "blue/3"]
+        assert calls and calls[0]["offence"] == "illegal_defender" and calls[0]["applied"] is applied
+        off = bool(abs(m.data.xpos[m.robots[i].trunk_body_id, 1]) > DEFAULT_FIELD.carpet_width / 2)
+        assert off is applied
+
+
+def test_penalised_robot_leaves_and_comes_back():
+    m = match.Match(config.Config().replace(match={"minutes": 1, "perception": "global", "rules": "league"}))
+    i = m.names.index("blue/4")
+    m.referee.penalised_until[i] = 2.0
+    m.place_robot(i, *m.off_field_position(i))
+    m.play(1.0)
+    assert m.referee.is_penalised(i, m.data.time)
+    m.play(1.5)
+    assert m.events.of_type("unpenalise")
+    x, y = m.data.xpos[m.robots[i].trunk_body_id, :2]
+    assert abs(y) < DEFAULT_FIELD.half_width and abs(x) < 0.5  # Back at the halfway line.
+
+
+def test_same_seed_same_summary():
+    cfg = config.Config().replace(match={"minutes": 0.1, "perception": "global", "seed": 5})
+    a, b = match.run(cfg), match.run(cfg)
+    for s in (a, b):
+        for key in ("wall_time_s", "real_time_factor"):
+            s.pop(key)
+    assert a == b
