@@ -30,7 +30,7 @@ from controllers.walk import STOP, OmniWalk, WalkCommand
 from coordination.config import CoordinationConfig
 from coordination.roles import Role
 from coordination.world_model import WorldModel
-from perception.ball_estimate import BallEstimate, camera_in_robot, estimate_ball
+from perception.ball_estimate import BallEstimate, EstimateConfig, camera_in_robot, estimate_ball
 from perception.ball_filter import BallFilter
 from perception.detector import BallDetector
 
@@ -50,10 +50,13 @@ class Brain:
       perception: "camera", "oracle" or "global".
       dims: the field.
       control_dt: seconds between `step` calls.
+      estimate: the ball estimate's noise model; give it the robot's self-localisation noise so the
+        filter does not mistake pose jitter for a moving ball.
     """
 
     def __init__(self, team: str, player: int, team_size: int, coordination: CoordinationConfig,
-                 perception: str, dims: FieldDimensions, control_dt: float = 0.008):
+                 perception: str, dims: FieldDimensions, control_dt: float = 0.008,
+                 estimate: EstimateConfig | None = None):
         self.team, self.player = team, player
         self.perception = perception
         self.dims = dims
@@ -62,6 +65,7 @@ class Brain:
         phase = (player - 1) / max(team_size, 1) * coordination.message_period
         self.model = WorldModel(team, player, coordination, dims, send_phase=phase)
         self.detector = BallDetector()
+        self.estimate_config = estimate or EstimateConfig()
         self.filter = BallFilter()
         self.walk = OmniWalk(control_dt=control_dt)
         self.getup = GetUp(self.walk.stand_targets(), control_dt=control_dt)
@@ -138,7 +142,7 @@ class Brain:
                 neck_tilt, head_pan, head_nod = obs.joints[12:15]
                 camera = camera_in_robot(neck_tilt, head_pan, head_nod, obs.trunk_height,
                                          obs.trunk_roll, obs.trunk_pitch)
-                estimate = estimate_ball(detection, camera, obs.pose)
+                estimate = estimate_ball(detection, camera, obs.pose, config=self.estimate_config)
             self.last_estimate = estimate
             self._belief = self.filter.update(obs.t, estimate)
             return self._belief

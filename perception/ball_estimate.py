@@ -63,8 +63,12 @@ class EstimateConfig:
             (joint readings, trunk tilt); pixel quantisation is added apart.
         min_depression: radians; rays less steep below the horizontal do not use the ground plane.
         max_range: metres; estimates farther away are clipped (beyond the carpet's diagonal).
+        min_sigma: metres; added in quadrature to the covariance along both axes
+            (what the model leaves out: a ball not quite on the plane, rendering).
         localisation_sigma_xy: metres; the robot's own position error, added to the
-            field-frame covariance (0: the caller's pose is taken as exact).
+            field-frame covariance (0: the caller's pose is taken as exact). Set it
+            (and the heading's) to the noise of the pose the robot is given, or
+            the filter downstream will trust single frames too much.
         localisation_sigma_theta: radians; the robot's heading error, likewise.
         disagreement_sigmas: where size and ground differ by more than this many
             standard deviations, the confidence drops (a ball in the air, or not a ball).
@@ -78,6 +82,7 @@ class EstimateConfig:
     angle_sigma: float = math.radians(0.3)
     min_depression: float = math.radians(1.0)
     max_range: float = 8.0
+    min_sigma: float = 0.01
     localisation_sigma_xy: float = 0.0
     localisation_sigma_theta: float = 0.0
     disagreement_sigmas: float = 4.0
@@ -85,7 +90,7 @@ class EstimateConfig:
     def __post_init__(self):
         for field in dataclasses.fields(self):
             value = getattr(self, field.name)
-            nonneg = field.name.startswith("localisation") or field.name == "min_depression"
+            nonneg = field.name.startswith("localisation") or field.name in ("min_depression", "min_sigma")
             ok = isinstance(value, (int, float)) and math.isfinite(value) and (value >= 0 if nonneg else value > 0)
             if not ok:
                 raise ValueError(f"EstimateConfig.{field.name} must be a {'non-negative' if nonneg else 'positive'} "
@@ -158,16 +163,25 @@ def _angular_radius(radius_px: float, off_axis: float, focal_px: float) -> float
 
     The image of a sphere seen at angle α off the optical axis is an ellipse of
     semi-axes a = f·sinρ·cosρ / (cos²α − sin²ρ) and b = f·sinρ / √(cos²α − sin²ρ);
-    the blob's area gives √(ab) = f·sinρ·√cosρ / (cos²α − sin²ρ)^¾. Solved for
-    sinρ by fixed-point iteration (converges in a few steps for ρ < 45°).
+    the blob's area gives √(ab) = f·sinρ·√cosρ / (cos²α − sin²ρ)^¾, increasing
+    in sinρ. Solved for sinρ by fixed-point iteration, which converges in a few
+    steps for balls farther than ~0.15 m; nearer ones fall back to bisection.
     Without this, a ball at the image's edge would look ~15 % too near.
     """
     c2 = math.cos(off_axis) ** 2
     k = radius_px / focal_px
+
+    def apparent(s: float) -> float:  # √(ab) / f as a function of s = sin ρ.
+        return s * (1.0 - s * s) ** 0.25 / max(c2 - s * s, 1e-12) ** 0.75
+
     s = min(0.99, k * c2 ** 0.75)
     for _ in range(6):
-        denom = max(c2 - s * s, 1e-6)
-        s = min(0.99, k * denom ** 0.75 / math.sqrt(math.sqrt(max(1.0 - s * s, 1e-12))))
+        s = min(0.99, k * max(c2 - s * s, 1e-12) ** 0.75 / (1.0 - s * s) ** 0.25)
+    if abs(apparent(s) - k) > 1e-6 * k:
+        lo, hi = 0.0, min(0.999, math.sqrt(c2))
+        for _ in range(50):
+            s = 0.5 * (lo + hi)
+            lo, hi = (s, hi) if apparent(s) < k else (lo, s)
     return math.asin(s)
 
 
@@ -276,7 +290,7 @@ def estimate_ball(detection: Detection, camera: Pose, robot_pose: tuple[float, f
     x, y, theta = (float(p) for p in robot_pose)
     c, s = math.cos(theta + heading), math.sin(theta + heading)
     rot = np.array([[c, -s], [s, c]])
-    cov = rot @ np.diag([sigma_radial ** 2, sigma_tangential ** 2]) @ rot.T
+    cov = rot @ np.diag([sigma_radial ** 2, sigma_tangential ** 2]) @ rot.T + np.eye(2) * cfg.min_sigma ** 2
     ct, st = math.cos(theta), math.sin(theta)
     field_xy = np.array([x + ct * robot_xy[0] - st * robot_xy[1], y + st * robot_xy[0] + ct * robot_xy[1]])
     if cfg.localisation_sigma_xy > 0.0 or cfg.localisation_sigma_theta > 0.0:

@@ -163,12 +163,14 @@ class HeadCameras:
         if not names:
             raise ValueError("no cameras to render: the model has no camera named '*head_camera' "
                              "and camera_names is empty")
+        if len(set(names)) != len(names):
+            raise ValueError(f"camera_names has duplicates: {names}")
         ids = []
         for name in names:
             cam_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, name)
             if cam_id < 0:
-                raise ValueError(f"camera {name!r} is not in the model; it has "
-                                 f"{[mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_CAMERA, i) for i in range(model.ncam)]}")
+                known = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_CAMERA, i) for i in range(model.ncam)]
+                raise ValueError(f"camera {name!r} is not in the model; it has {known}")
             ids.append(cam_id)
         self.model = model
         self.camera_names = tuple(names)

@@ -25,6 +25,7 @@ from arena.dimensions import BALL_RADIUS, DEFAULT_FIELD, world_to_team
 from controllers import brain as brain_lib
 from controllers.observation import Observation
 from coordination.radio import Radio
+from perception.ball_estimate import EstimateConfig
 from coordination.roles import Role
 from switchsim import outputs, referee as referee_lib, sensing, stats as stats_lib
 from switchsim.config import Config
@@ -94,8 +95,11 @@ class Match:
             self.radio.join(r.slot.team, r.slot.player)
             coordination = config.coordination.replace(strategy=strategies[r.slot.team])
             team_size = sum(1 for x in self.robots if x.slot.team == r.slot.team)
-            self.brains.append(brain_lib.Brain(r.slot.team, r.slot.player, team_size, coordination,
-                                               perception=mc.perception, dims=self.dims))
+            self.brains.append(brain_lib.Brain(
+                r.slot.team, r.slot.player, team_size, coordination, perception=mc.perception, dims=self.dims,
+                control_dt=mc.control_every * mc.physics_dt,
+                estimate=EstimateConfig(localisation_sigma_xy=mc.pose_noise_xy,
+                                        localisation_sigma_theta=mc.pose_noise_heading)))
         self.sensors = sensing.Sensing(self.model, self.robots, mc, self.dims, self.rng, dump_camera)
         self.referee = referee_lib.Referee(self.dims, slots, mc.rules)
         self.stats = stats_lib.MatchStats(self.model, self.robots, self.dims)
