@@ -165,6 +165,8 @@ class Match:
             self.actions[i] = action
             if obs.image is not None:
                 self._score_detection(i, brain)
+                if self.sensors.dump is not None:
+                    self.sensors.dump.maybe_write(i, t, obs.image, brain.last_detection)
             data.ctrl[r.ctrl] = action.ctrl
             if action.message is not None and not obs.penalised:
                 self.radio.send(action.message, t)

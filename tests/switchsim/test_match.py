@@ -52,3 +52,10 @@ def test_striker_scores_within_a_few_minutes_without_opponents():
     m = match.Match(config.Config().replace(match={"minutes": 3, "perception": "global", "seed": 1}))
     m.play()
     assert m.score["blue"] >= 1, m.events.of_type("ball_out")
+
+
+def test_dump_camera_writes_pngs(tmp_path):
+    cfg = config.Config().replace(match={"minutes": 0.03, "perception": "camera"})
+    match.run(cfg, dump_camera=tmp_path / "frames")
+    pngs = sorted((tmp_path / "frames" / "blue-2").glob("*.png"))
+    assert pngs and pngs[0].stat().st_size > 0
