@@ -225,17 +225,22 @@ def from_dict(values: Mapping[str, Any]) -> Config:
     return Config(**sections)
 
 
-def load(path: str | pathlib.Path) -> Config:
-    """Read and validate a TOML configuration file."""
-    path = pathlib.Path(path)
+def read_toml(path: pathlib.Path, what: str = "configuration", error: type[ConfigError] = ConfigError) -> dict:
+    """Parse a TOML file; an unreadable or malformed one raises `error` naming the file."""
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as e:
-        raise ConfigError(f"cannot read configuration file {str(path)!r}: {e.strerror}") from None
+        raise error(f"cannot read {what} file {str(path)!r}: {e.strerror}") from None
     try:
-        values = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"configuration file {str(path)!r} is not valid TOML: {e}") from None
+        raise error(f"{what} file {str(path)!r} is not valid TOML: {e}") from None
+
+
+def load(path: str | pathlib.Path) -> Config:
+    """Read and validate a TOML configuration file."""
+    path = pathlib.Path(path)
+    values = read_toml(path)
     try:
         return from_dict(values)
     except ConfigError as e:

@@ -182,12 +182,5 @@ def parse(values: dict[str, Any], where: str = "scenario") -> Scenario:
 def load(path: str | pathlib.Path) -> Scenario:
     """Read and validate a scenario file."""
     path = pathlib.Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {e.strerror}") from None
-    try:
-        values = cfg.tomllib.loads(text)
-    except cfg.tomllib.TOMLDecodeError as e:
-        raise ScenarioError(f"scenario file {str(path)!r} is not valid TOML: {e}") from None
+    values = cfg.read_toml(path, "scenario", ScenarioError)
     return parse(values, str(path))
