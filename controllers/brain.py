@@ -1,6 +1,8 @@
 """The per-robot player loop ("brain"): observation in, servo targets and a radio message out.
 
-Every control tick (125 Hz) a brain:
+A brain thinks once every `motion_frames` control ticks (by default 4 ticks of
+8 ms: 31.25 Hz) and hands the servos that many motion frames at once, as the
+ERS-7's OPEN-R effector commands do. Each time it:
 1. perceives: a camera frame → blob detector → ball estimate from the head's
    forward kinematics → temporal filter (at the `oracle`/`global` levels a
    ball percept replaces the image; the rest of the code is the same);
@@ -9,8 +11,8 @@ Every control tick (125 Hz) a brain:
    role from its own model (robots may disagree);
 4. acts: the role's skill (goalkeeper, striker, or walking to the role's ideal
    position) gives a walk command; the head tracks the ball or scans; the walk
-   turns both into 15 joint targets — unless the robot is down, when the
-   get-up sequence drives the joints.
+   turns both into 15 joint targets per motion frame — unless the robot is
+   down, when the get-up sequence drives the joints.
 
 A brain sees only its `Observation`: never the simulator's ball.
 """
@@ -18,6 +20,7 @@ A brain sees only its `Observation`: never the simulator's ball.
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
@@ -49,18 +52,24 @@ class Brain:
       coordination: its team's coordination configuration (strategy, REC, rates…).
       perception: "camera", "oracle" or "global".
       dims: the field.
-      control_dt: seconds between `step` calls.
+      control_dt: seconds per motion frame (the control tick).
+      motion_frames: motion frames per `step` call: the brain thinks every
+        `motion_frames * control_dt` seconds.
       estimate: the ball estimate's noise model; give it the robot's self-localisation noise so the
         filter does not mistake pose jitter for a moving ball.
     """
 
     def __init__(self, team: str, player: int, team_size: int, coordination: CoordinationConfig,
                  perception: str, dims: FieldDimensions, control_dt: float = 0.008,
-                 estimate: EstimateConfig | None = None):
+                 estimate: EstimateConfig | None = None, motion_frames: int = 1):
+        if not (isinstance(motion_frames, int) and motion_frames >= 1):
+            raise ValueError(f"motion_frames={motion_frames!r} must be a positive integer")
         self.team, self.player = team, player
         self.perception = perception
         self.dims = dims
         self.control_dt = control_dt
+        self.motion_frames = motion_frames
+        think_dt = control_dt * motion_frames
         # Spread the team's broadcasts over the round so they do not all leave in one tick.
         phase = (player - 1) / max(team_size, 1) * coordination.message_period
         self.model = WorldModel(team, player, coordination, dims, send_phase=phase)
@@ -69,15 +78,18 @@ class Brain:
         self.filter = BallFilter()
         self.walk = OmniWalk(control_dt=control_dt)
         self.getup = GetUp(self.walk.stand_targets(), control_dt=control_dt)
-        self.head_tracker = head_lib.HeadTracker(control_dt=control_dt)
-        self.head_scan = head_lib.HeadScan()
+        self.head_tracker = head_lib.HeadTracker(control_dt=think_dt)
+        self.head_scan = head_lib.HeadScan(control_dt=think_dt)
         self.goalkeeper = skills.Goalkeeper(goal=(-dims.half_length, 0.0))
         self.striker = skills.Striker(target=(dims.half_length, 0.0))
         self.goto = skills.GoToPose((0.0, 0.0, 0.0))
         self.last_detection = None
+        self.detect_seconds = 0.0  # Wall time in the detector, for the match's stage timings.
         self.last_estimate: BallEstimate | None = None
         self.role: Role | None = Role.GOALKEEPER if player == 1 else None
         self._ctrl = self.walk.stand_targets()
+        self._stand = np.tile(self._ctrl, (motion_frames, 1))
+        self._stand.setflags(write=False)
         self._belief = None
 
     def reset(self) -> None:
@@ -89,6 +101,7 @@ class Brain:
     # --- the tick ---------------------------------------------------------------------------
 
     def step(self, obs: Observation) -> Action:
+        """Think once; the action's `ctrl` holds `motion_frames` rows of 15 joint targets."""
         t = obs.t
         belief = self._perceive(obs)
         ball = tuple(belief.position) if belief is not None and belief.known else None
@@ -107,20 +120,36 @@ class Brain:
             self.role = self.model.decide(t)
         if obs.penalised:
             self.walk.reset()
-            return Action(ctrl=self.walk.stand_targets(), message=None, role=self.role, ball=ball)
+            return Action(ctrl=self._stand, message=None, role=self.role, ball=ball)
 
-        down_ctrl = self.getup.step(obs.trunk_quat, self._ctrl)
-        if down_ctrl is not None:
-            self._ctrl = down_ctrl
-            return Action(ctrl=down_ctrl, message=message, role=self.role, ball=ball, fallen=True)
+        down = self._get_up(obs)
+        if down is not None:
+            return Action(ctrl=down, message=message, role=self.role, ball=ball, fallen=True)
 
         shared = self.model.shared_ball(t)
         team_ball = ball if ball is not None else (shared.position if shared is not None else None)
         command, target = self._act(obs, team_ball)
         head = self._head(obs, ball if ball is not None else team_ball)
-        self._ctrl = self.walk.step(command, head=head, roll=obs.trunk_roll, pitch=obs.trunk_pitch,
-                                    yaw_rate=obs.yaw_rate)
-        return Action(ctrl=self._ctrl, message=message, role=self.role, target=target, ball=ball)
+        frames = self.walk.step_frames(command, self.motion_frames, head=head, roll=obs.trunk_roll,
+                                       pitch=obs.trunk_pitch, yaw_rate=obs.yaw_rate)
+        self._ctrl = frames[-1]
+        return Action(ctrl=frames, message=message, role=self.role, target=target, ball=ball)
+
+    def _get_up(self, obs: Observation) -> np.ndarray | None:
+        """The get-up sequence's motion frames while the robot is down, else None.
+
+        The sequence advances one control tick per frame; if it finishes inside
+        this buffer, its last target (the standing pose) fills the rest.
+        """
+        first = self.getup.step(obs.trunk_quat, self._ctrl)
+        if first is None:
+            return None
+        frames = [first]
+        for _ in range(self.motion_frames - 1):
+            nxt = self.getup.step(obs.trunk_quat, frames[-1])
+            frames.append(frames[-1] if nxt is None else nxt)
+        self._ctrl = frames[-1]
+        return np.array(frames)
 
     def _head(self, obs: Observation, ball) -> np.ndarray:
         """Track the ball while it is believed somewhere; scan for it otherwise."""
@@ -133,18 +162,22 @@ class Brain:
 
     def _perceive(self, obs: Observation):
         if self.perception == "camera":
-            if obs.image is None:
+            frame = obs.frame
+            if frame is None:
                 return self._belief
-            detection = self.detector.detect(obs.image)
+            t0 = time.perf_counter()
+            detection = self.detector.detect(frame.image)
+            self.detect_seconds += time.perf_counter() - t0
             self.last_detection = detection
             estimate = None
             if detection is not None:
-                neck_tilt, head_pan, head_nod = obs.joints[12:15]
-                camera = camera_in_robot(neck_tilt, head_pan, head_nod, obs.trunk_height,
-                                         obs.trunk_roll, obs.trunk_pitch)
-                estimate = estimate_ball(detection, camera, obs.pose, config=self.estimate_config)
+                # The head's pose when the image was taken, not now: the frame may arrive late.
+                neck_tilt, head_pan, head_nod = frame.joints[12:15]
+                camera = camera_in_robot(neck_tilt, head_pan, head_nod, frame.trunk_height,
+                                         frame.trunk_roll, frame.trunk_pitch)
+                estimate = estimate_ball(detection, camera, frame.pose, config=self.estimate_config)
             self.last_estimate = estimate
-            self._belief = self.filter.update(obs.t, estimate)
+            self._belief = self.filter.update(frame.t, estimate)
             return self._belief
         percept = obs.ball_percept
         estimate = None

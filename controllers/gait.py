@@ -23,6 +23,7 @@ trunk frame for the inverse kinematics.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -104,15 +105,21 @@ class TrotParams:
         return dataclasses.replace(self, **overrides)
 
 
+@functools.lru_cache(maxsize=64)
 def neutral_feet(params: TrotParams) -> np.ndarray:
-    """Neutral paw-centre positions in the level frame, shape (4, 3), LEGS order."""
+    """Neutral paw-centre positions in the level frame, shape (4, 3), LEGS order (read-only).
+
+    Cached: the walk asks for them every tick and `TrotParams` is frozen.
+    """
     z = -(params.body_height - c.PAW_RADIUS)  # The paw centre sits one radius above the ground.
     feet = []
     for leg in c.LEGS:
         x = params.front_x if leg in c.FRONT_LEGS else params.hind_x
         y = params.stance_width if leg in c.LEFT_LEGS else -params.stance_width
         feet.append((x, y, z))
-    return np.array(feet)
+    feet = np.array(feet)
+    feet.setflags(write=False)
+    return feet
 
 
 def leg_phases(phase: float, offsets: np.ndarray = PHASE_OFFSETS) -> np.ndarray:
@@ -139,6 +146,14 @@ def step_vectors(vx: float, vy: float, omega: float, params: TrotParams) -> np.n
     return vel * params.stance_time
 
 
+def step_vectors_batch(drives: np.ndarray, params: TrotParams) -> np.ndarray:
+    """`step_vectors` for many body velocities at once: drives (F, 3) of (vx, vy, omega) → (F, 4, 2)."""
+    feet = neutral_feet(params)
+    vx, vy, omega = drives[:, 0:1], drives[:, 1:2], drives[:, 2:3]
+    vel = np.stack([vx - omega * feet[:, 1], vy + omega * feet[:, 0]], axis=-1)
+    return vel * params.stance_time
+
+
 def max_stroke(vx: float, vy: float, omega: float, params: TrotParams) -> float:
     """The longest foot stroke (metres) the command would need."""
     return float(np.max(np.linalg.norm(step_vectors(vx, vy, omega, params), axis=-1)))
@@ -149,13 +164,14 @@ def foot_locus(leg_phase: np.ndarray, steps: np.ndarray, params: TrotParams,
     """Paw targets in the level frame for given cycle phases and strokes.
 
     Args:
-        leg_phase: each foot's cycle phase in [0, 1), shape (4,).
-        steps: each foot's stroke (touch-down minus lift-off), shape (4, 2).
+        leg_phase: each foot's cycle phase in [0, 1), shape (..., 4).
+        steps: each foot's stroke (touch-down minus lift-off), shape (..., 4, 2).
         params: the trot's shape.
-        lift: scale of the swing height in [0, 1] (0 while coming to a stop).
+        lift: scale of the swing height in [0, 1] (0 while coming to a stop), a
+            number or an array broadcasting against `leg_phase`.
 
     Returns:
-        Paw-centre targets, shape (4, 3), level frame.
+        Paw-centre targets, shape (..., 4, 3), level frame.
     """
     leg_phase = np.asarray(leg_phase, dtype=float)
     steps = np.asarray(steps, dtype=float)
@@ -167,9 +183,9 @@ def foot_locus(leg_phase: np.ndarray, steps: np.ndarray, params: TrotParams,
     u = np.clip((leg_phase - params.duty) / (1.0 - params.duty), 0.0, 1.0)
     along = np.where(stance, 0.5 - s, -0.5 + 0.5 * (1.0 - np.cos(np.pi * u)))
     height = np.where(stance, 0.0, lift * params.step_height * np.sin(np.pi * u))
-    out = feet.copy()
-    out[:, :2] += along[:, None] * steps
-    out[:, 2] += height
+    out = np.broadcast_to(feet, leg_phase.shape + (3,)).copy()
+    out[..., :2] += along[..., None] * steps
+    out[..., 2] += height
     return out
 
 

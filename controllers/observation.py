@@ -27,6 +27,30 @@ class BallPercept:
 
 
 @dataclasses.dataclass
+class CameraFrame:
+    """A head-camera image with what the robot knew at the instant it was taken.
+
+    The ball's position is computed from the head's pose at capture time, so a
+    frame that arrives late (the camera pipeline's latency) is still read right.
+
+    Attributes:
+      image: (H, W, 3) uint8 RGB, row 0 at the top.
+      t: capture time, game seconds.
+      pose: own (x, y, heading) in the team frame then, with noise.
+      joints: the 15 joint readings then, radians.
+      trunk_height, trunk_roll, trunk_pitch: as in `Observation`, then.
+    """
+
+    image: np.ndarray
+    t: float
+    pose: tuple[float, float, float]
+    joints: np.ndarray
+    trunk_height: float
+    trunk_roll: float
+    trunk_pitch: float
+
+
+@dataclasses.dataclass
 class Observation:
     """One control tick's inputs to a brain.
 
@@ -39,8 +63,8 @@ class Observation:
       trunk_quat: the trunk's orientation estimate from the IMU (w, x, y, z), world frame.
       yaw_rate: the gyro's yaw rate, rad/s.
       joints: the 15 actuated joints' readings, radians, in `models.ers7.constants.JOINTS` order.
-      image: a new head-camera frame (H, W, 3) uint8, or None when no frame is due
-        (and always None below the `camera` level).
+      frame: a new head-camera frame (`CameraFrame`), or None when none arrived
+        this tick (and always None below the `camera` level).
       ball_percept: at the `oracle`/`global` levels, the ball when perceived this
         tick; None otherwise.
       messages: radio messages received since the last tick, decoded
@@ -56,7 +80,7 @@ class Observation:
     trunk_quat: np.ndarray
     yaw_rate: float
     joints: np.ndarray
-    image: np.ndarray | None = None
+    frame: CameraFrame | None = None
     ball_percept: BallPercept | None = None
     messages: list = dataclasses.field(default_factory=list)
     penalised: bool = False

@@ -192,40 +192,66 @@ class OmniWalk:
         Returns:
             15 joint targets (radians) in actuator order.
         """
-        target = self._feasible(self.limits.clamp(command))
-        dt = self.control_dt
-        max_dv = np.array([self.limits.accel_linear, self.limits.accel_linear, self.limits.accel_turn]) * dt
-        self.velocity = self.velocity + np.clip(target - self.velocity, -max_dv, max_dv)
-        self.velocity[np.abs(self.velocity) < 1e-6] = 0.0
+        return self.step_frames(command, 1, head=head, roll=roll, pitch=pitch, yaw_rate=yaw_rate)[0]
 
-        moving = np.any(self.velocity != 0.0) or np.any(target != 0.0)
-        if moving:
-            self.walking = True
-        if self.walking:
-            new_phase = self.phase + dt / self.params.period
-            if not moving:
-                # Stop on the next half-period boundary: there every foot is on
-                # the ground (duty >= 0.5) and, with a zero stroke, on its neutral point.
-                boundary = math.floor(self.phase * 2.0 + 1.0) / 2.0
-                if new_phase >= boundary - 1e-12:
-                    new_phase = boundary
-                    self.walking = False
-            self.phase = new_phase % 1.0
+    def step_frames(self, command: WalkCommand = STOP, frames: int = 1, head: np.ndarray | None = None,
+                    roll: float = 0.0, pitch: float = 0.0, yaw_rate: float | None = None) -> np.ndarray:
+        """Advance `frames` control ticks at once with one command and one IMU reading.
 
-        drive = self.velocity.copy()
-        if yaw_rate is not None and self.walking and self.balance.yaw_gain > 0:
-            e = self.yaw_error + (self.velocity[2] - yaw_rate) * dt
-            self.yaw_error = float(np.clip(e, -self.balance.max_yaw_error, self.balance.max_yaw_error))
-            drive[2] += self.balance.yaw_gain * self.yaw_error
-        elif not self.walking:
-            self.yaw_error = 0.0
-        steps = gait.step_vectors(*drive, self.params)
-        feet = self._feet(steps, lift=1.0 if self.walking else 0.0, roll=roll, pitch=pitch)
-        self.last_feet = feet
+        This is how the brain drives the servos: it decides once and hands over
+        a short buffer of motion frames (OPEN-R's effector commands carry
+        several 8 ms frames), computed here in one vectorised pass. The result
+        equals `frames` calls of `step` with the same arguments.
+
+        Returns:
+            Joint targets, shape (frames, 15), radians, actuator order, one row per tick.
+        """
+        lim, dt = self.limits, self.control_dt
+        target = self._feasible(lim.clamp(command)).tolist()
+        max_dv = (lim.accel_linear * dt, lim.accel_linear * dt, lim.accel_turn * dt)
+        target_moving = any(v != 0.0 for v in target)
+        vel = self.velocity.tolist()
+        yaw_loop = yaw_rate is not None and self.balance.yaw_gain > 0
+        phases, drives, lifts = [], [], []
+        # Scalar Python for the few per-frame state updates (cheaper than numpy on 3-vectors);
+        # the geometry below is one numpy pass over all frames.
+        for _ in range(frames):
+            vel = [v + min(max(tv - v, -m), m) for v, tv, m in zip(vel, target, max_dv)]
+            vel = [0.0 if abs(v) < 1e-6 else v for v in vel]
+            moving = target_moving or any(v != 0.0 for v in vel)
+            if moving:
+                self.walking = True
+            if self.walking:
+                new_phase = self.phase + dt / self.params.period
+                if not moving:
+                    # Stop on the next half-period boundary: there every foot is on
+                    # the ground (duty >= 0.5) and, with a zero stroke, on its neutral point.
+                    boundary = math.floor(self.phase * 2.0 + 1.0) / 2.0
+                    if new_phase >= boundary - 1e-12:
+                        new_phase = boundary
+                        self.walking = False
+                self.phase = new_phase % 1.0
+            drive = list(vel)
+            if yaw_loop and self.walking:
+                e = self.yaw_error + (vel[2] - yaw_rate) * dt
+                self.yaw_error = float(min(max(e, -self.balance.max_yaw_error), self.balance.max_yaw_error))
+                drive[2] += self.balance.yaw_gain * self.yaw_error
+            elif not self.walking:
+                self.yaw_error = 0.0
+            phases.append(self.phase)
+            drives.append(drive)
+            lifts.append(1.0 if self.walking else 0.0)
+        self.velocity = np.array(vel)
+        steps = gait.step_vectors_batch(np.array(drives), self.params)
+        feet = self._feet_at(np.array(phases), steps, np.array(lifts), roll, pitch)
+        self.last_feet = feet[-1]
         ik = lk.inverse(feet)
-        self.last_reachable = ik.reachable
+        self.last_reachable = ik.reachable[-1]
         head = DEFAULT_HEAD if head is None else np.clip(np.asarray(head, dtype=float), HEAD_LOWER, HEAD_UPPER)
-        return np.concatenate([lk.leg_angles_to_ctrl(ik.q), head])
+        out = np.empty((frames, 15))
+        out[:, :12] = lk.leg_angles_to_ctrl(ik.q)
+        out[:, 12:] = head
+        return out
 
     def stand_targets(self, head: np.ndarray | None = None) -> np.ndarray:
         """The 15 joint targets of the neutral standing pose (no state change)."""
@@ -243,14 +269,19 @@ class OmniWalk:
         return v
 
     def _feet(self, steps: np.ndarray, lift: float, roll: float, pitch: float) -> np.ndarray:
-        """Trunk-frame paw targets for the current phase and strokes."""
-        phases = gait.leg_phases(self.phase)
-        level = gait.foot_locus(phases, steps, self.params, lift=lift)
+        """Trunk-frame paw targets (4, 3) for the current phase and strokes."""
+        return self._feet_at(np.array([self.phase]), steps[None], np.array([lift]), roll, pitch)[0]
+
+    def _feet_at(self, phase: np.ndarray, steps: np.ndarray, lift: np.ndarray, roll: float,
+                 pitch: float) -> np.ndarray:
+        """Trunk-frame paw targets, shape (F, 4, 3), for F gait phases, strokes (F, 4, 2) and lifts (F,)."""
+        phases = gait.leg_phases(phase[:, None])
+        level = gait.foot_locus(phases, steps, self.params, lift=lift[:, None])
         b = self.balance
         if b.roll_gain or b.pitch_gain:
             pitch_error = pitch - self.params.body_pitch
             # A paw on the low side is pushed down (its leg extended) to lift that side back up.
-            dz = (-b.roll_gain * roll * np.sign(level[:, 1])
-                  + b.pitch_gain * pitch_error * np.sign(level[:, 0]))
-            level[:, 2] -= np.clip(dz, -b.max_offset, b.max_offset)
+            dz = (-b.roll_gain * roll * np.sign(level[..., 1])
+                  + b.pitch_gain * pitch_error * np.sign(level[..., 0]))
+            level[..., 2] -= np.clip(dz, -b.max_offset, b.max_offset)
         return gait.level_to_trunk(level, self.params.body_pitch)

@@ -79,8 +79,15 @@ class MatchConfig:
       rules: `paper` (ball back to the centre after a goal, penalties only
         counted) or `league` (kick-off after a goal, penalties applied).
       camera_hz: head-camera frame rate, frames per second.
-      control_hz: rate of the brains and the gait, per second (the ERS-7's
-        motion frames run at 125 Hz).
+      control_hz: rate of the servo targets (motion frames), per second (the
+        ERS-7's motion frames run at 125 Hz).
+      motion_frames: motion frames per brain decision: each robot thinks
+        every `motion_frames` control ticks and sends that many frames at
+        once (OPEN-R command buffers; 4 frames = 32 ms). 1 thinks every tick.
+      camera_thread: render the head cameras on a worker thread while the
+        physics runs (faster on two or more cores); a frame then reaches its
+        brain one brain period after capture, stamped with its capture time.
+        False renders synchronously, with no latency.
       physics_dt: physics time step, seconds.
       pose_noise_xy: standard deviation of each robot's own-position noise, metres.
       pose_noise_heading: standard deviation of its heading noise, radians.
@@ -95,7 +102,9 @@ class MatchConfig:
     perception: str = "camera"
     rules: str = "paper"
     camera_hz: float = 30.0
+    camera_thread: bool = True
     control_hz: float = 125.0
+    motion_frames: int = 4
     physics_dt: float = 0.002
     pose_noise_xy: float = 0.02
     pose_noise_heading: float = 0.02
@@ -118,6 +127,10 @@ class MatchConfig:
         _check(self.control_hz * self.physics_dt <= 1.0 + 1e-9,
                f"match.control_hz={self.control_hz!r} exceeds the physics rate 1/physics_dt="
                f"{1 / self.physics_dt:g}")
+        _check(isinstance(self.motion_frames, int) and 1 <= self.motion_frames <= 16,
+               f"match.motion_frames={self.motion_frames!r} must be an integer from 1 to 16")
+        _check(isinstance(self.camera_thread, bool),
+               f"match.camera_thread={self.camera_thread!r} must be true or false")
         _positive("match.camera_hz", self.camera_hz)
         _check(self.camera_hz <= self.control_hz,
                f"match.camera_hz={self.camera_hz!r} exceeds match.control_hz={self.control_hz!r}")

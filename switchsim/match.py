@@ -4,9 +4,15 @@
 is its command-line face. Game time never depends on wall time: the same
 configuration and seed give the same match, bit for bit.
 
-Rates (DESIGN.md §2): physics every `physics_dt`; brains, gait and referee
-every control tick (`control_hz`); head cameras when a frame is due
-(`camera_hz`); radio rounds at the coordination's message rate.
+Rates (DESIGN.md §2): physics every `physics_dt`; servo targets every control
+tick (`control_hz`, 125 Hz); brains, sensing and referee once every
+`motion_frames` control ticks (31.25 Hz by default: each brain hands over that
+many motion frames at once); head cameras when a frame is due (`camera_hz`);
+radio rounds at the coordination's message rate.
+
+`Match.timings` accumulates the wall seconds spent in each stage (physics,
+rendering, detection, brains, radio, sensing, referee, logging) for
+`switchsim bench speed`.
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ import dataclasses
 import math
 import platform
 import time
+from time import perf_counter
 from typing import Any, Callable
 
 import mujoco
@@ -31,6 +38,7 @@ from switchsim import outputs, referee as referee_lib, sensing, stats as stats_l
 from switchsim.config import Config
 
 FALL_TILT = math.radians(60.0)  # A trunk tilted past this is fallen (issue: falls).
+STAGES = ("physics", "rendering", "detection", "brains", "radio", "sensing", "referee", "logging")
 
 
 class SimulationError(RuntimeError):
@@ -97,7 +105,7 @@ class Match:
             team_size = sum(1 for x in self.robots if x.slot.team == r.slot.team)
             self.brains.append(brain_lib.Brain(
                 r.slot.team, r.slot.player, team_size, coordination, perception=mc.perception, dims=self.dims,
-                control_dt=mc.control_every * mc.physics_dt,
+                control_dt=mc.control_every * mc.physics_dt, motion_frames=mc.motion_frames,
                 estimate=EstimateConfig(localisation_sigma_xy=mc.pose_noise_xy,
                                         localisation_sigma_theta=mc.pose_noise_heading)))
         self.sensors = sensing.Sensing(self.model, self.robots, mc, self.dims, self.rng, dump_camera)
@@ -109,6 +117,8 @@ class Match:
         self.dead: set[int] = set()  # Killed by a scenario: no brain, no messages.
         self.held: dict[int, np.ndarray] = {}  # Scenario "hold": trunk pose fixed (qpos[0:7]).
         self.actions: list = [None] * len(self.robots)
+        self.timings = dict.fromkeys(STAGES, 0.0)  # Wall seconds per stage (module docstring).
+        self._frames = np.zeros((mc.motion_frames, self.model.nu))  # Servo targets, one row per tick.
         self._next_trace = 0.0
         self._tick = 0
         self.kickoff()
@@ -150,40 +160,90 @@ class Match:
 
     # --- The loop -------------------------------------------------------------------------------
 
+    @property
+    def tick_dt(self) -> float:
+        """Game seconds one `tick()` advances: `motion_frames` control ticks."""
+        mc = self.config.match
+        return mc.motion_frames * mc.control_every * self.model.opt.timestep
+
     def tick(self) -> None:
-        """One control tick: sense, think, act for every robot; referee; then physics to the next tick."""
-        data, mc = self.data, self.config.match
+        """One brain period: sense, think, act for every robot; referee; then physics through
+        the `motion_frames` control ticks, a new row of servo targets each."""
+        data, mc, timings = self.data, self.config.match, self.timings
         t = data.time
+        t0 = perf_counter()
         percepts = self.sensors.sense(data, t, self.brains)
+        t1 = perf_counter()
+        render = self.sensors.render_seconds
+        self.sensors.render_seconds = 0.0
+        timings["rendering"] += render
+        timings["sensing"] += t1 - t0 - render
+        frames = self._frames
+        frames[:] = data.ctrl  # Robots without a brain (killed) keep their last targets.
+        radio_s = brain_s = 0.0
         for i, (r, brain) in enumerate(zip(self.robots, self.brains)):
             if i in self.dead:
                 continue
             obs = percepts[i]
+            ta = perf_counter()
             obs.messages = self.radio.receive(r.slot.team, r.slot.player, t)
+            tb = perf_counter()
             obs.penalised = self.referee.is_penalised(i, t)
             action = brain.step(obs)
+            tc = perf_counter()
             self.actions[i] = action
-            if obs.image is not None:
+            if obs.frame is not None:
                 self._score_detection(i, brain)
                 if self.sensors.dump is not None:
-                    self.sensors.dump.maybe_write(i, t, obs.image, brain.last_detection)
-            data.ctrl[r.ctrl] = action.ctrl
+                    self.sensors.dump.maybe_write(i, obs.frame.t, obs.frame.image, brain.last_detection)
+            frames[:, r.ctrl] = action.ctrl
             if action.message is not None and not obs.penalised:
                 self.radio.send(action.message, t)
+            td = perf_counter()
+            radio_s += (tb - ta) + (td - tc)
+            brain_s += tc - tb
+        detect = sum(b.detect_seconds for b in self.brains)
+        for b in self.brains:
+            b.detect_seconds = 0.0
+        timings["radio"] += radio_s
+        timings["detection"] += detect
+        timings["brains"] += brain_s - detect
+        t2 = perf_counter()
         self._referee(t)
+        t3 = perf_counter()
         self.stats.on_tick(data, t, self.actions, self.sensors.last_fallen)
-        if t >= self._next_trace - 1e-9:
-            self._record(t)
-            self._next_trace += 1.0 / mc.trace_hz
-        for _ in range(mc.control_every):
-            mujoco.mj_step(self.model, data)
-            for i, pose in self.held.items():
-                # Scenario "hold" (the paper's robots held in boxes): the trunk stays put, the legs move.
-                a, v = self.robots[i].root_qpos, self.robots[i].root_qvel
-                data.qpos[a:a + 7] = pose
-                data.qvel[v:v + 6] = 0
+        t4 = perf_counter()
+        timings["referee"] += t3 - t2
+        timings["logging"] += t4 - t3
+        physics_s = logging_s = 0.0
+        model, held, steps = self.model, self.held, mc.control_every
+        for row in frames:
+            ta = perf_counter()
+            if data.time >= self._next_trace - 1e-9:
+                self._record(data.time)
+                self._next_trace += 1.0 / mc.trace_hz
+            tb = perf_counter()
+            data.ctrl[:] = row
+            if held:
+                for _ in range(steps):
+                    mujoco.mj_step(model, data)
+                    self._hold()
+            else:
+                mujoco.mj_step(model, data, steps)
+            logging_s += tb - ta
+            physics_s += perf_counter() - tb
         self._check_stable()
+        timings["physics"] += physics_s
+        timings["logging"] += logging_s
         self._tick += 1
+
+    def _hold(self) -> None:
+        """Scenario "hold" (the paper's robots held in boxes): the trunk stays put, the legs move."""
+        data = self.data
+        for i, pose in self.held.items():
+            a, v = self.robots[i].root_qpos, self.robots[i].root_qvel
+            data.qpos[a:a + 7] = pose
+            data.qvel[v:v + 6] = 0
 
     def _score_detection(self, i: int, brain) -> None:
         """Count a camera frame and, when the brain estimated the ball from it, the error against the truth."""
@@ -191,7 +251,8 @@ class Match:
         estimate = brain.last_estimate
         if estimate is None:
             return
-        true = world_to_team(self.robots[i].slot.team, *self.world.ball_position(self.data)[:2])
+        # Against the truth at the frame's capture time (the frame may arrive one brain period late).
+        true = world_to_team(self.robots[i].slot.team, *self.sensors.frame_ball_truth)
         self.stats.on_detection(float(np.hypot(estimate.field_xy[0] - true[0], estimate.field_xy[1] - true[1])))
 
     def _referee(self, t: float) -> None:
@@ -262,8 +323,7 @@ class Match:
              on_tick: Callable[["Match"], None] | None = None) -> None:
         """Play for `duration_s` game seconds (default: the configured length)."""
         duration_s = self.config.match.duration_s if duration_s is None else duration_s
-        dt_tick = self.config.match.control_every * self.model.opt.timestep
-        n_ticks = int(round(duration_s / dt_tick))
+        n_ticks = int(round(duration_s / self.tick_dt))
         bar = None
         if progress:
             from tqdm import tqdm
@@ -279,6 +339,10 @@ class Match:
                 shown = int(self.data.time)
         if bar is not None:
             bar.close()
+
+    def close(self) -> None:
+        """Free the head cameras (their GL context and thread); the match can no longer be played."""
+        self.sensors.close()
 
     def summary(self) -> dict[str, Any]:
         """The figures of the match so far (the `summary.json` body, without run metadata)."""
@@ -332,6 +396,8 @@ def run(config: Config, out_dir=None, progress: bool = False, dump_camera=None,
             events.add(match.data.time, "unstable", message=error)
     finally:
         events.close()
+        if match is not None:
+            match.close()
     wall = time.perf_counter() - start
     summary: dict[str, Any] = {"complete": error is None}
     if error is not None:

@@ -76,7 +76,7 @@ class Scenario:
                     return
                 _apply(m, action)
 
-        dt = match.config.match.control_every * match.model.opt.timestep
+        dt = match.tick_dt
         bar = None
         if progress:
             from tqdm import tqdm

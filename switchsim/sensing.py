@@ -2,7 +2,10 @@
 
 This is the boundary where truth becomes perception: own pose gets
 self-localisation noise; the head camera is rendered when a frame is due
-(`camera` level); at the `oracle` level the true ball is handed over only when
+(`camera` level) — by default on a worker thread while the physics runs, so a
+frame reaches its brain one brain period (32 ms) after it was taken, stamped
+with the capture time and the robot's pose and joints then, as a real camera
+frame is; at the `oracle` level the true ball is handed over only when
 it lies inside the camera's view cone, with noise; at the `global` level every
 robot gets the true ball (a perfect shared world model, no images). All
 randomness comes from the match's one generator.
@@ -16,7 +19,7 @@ import mujoco
 import numpy as np
 
 from arena.dimensions import FieldDimensions, world_to_team
-from controllers.observation import BallPercept, Observation
+from controllers.observation import BallPercept, CameraFrame, Observation
 from models.ers7 import constants as c
 from switchsim.stats import robot_name
 
@@ -50,18 +53,26 @@ class Sensing:
         self.last_fallen = [False] * len(robots)
         self.last_images: list[np.ndarray | None] = [None] * len(robots)
         self.frames_rendered = 0
-        self.render_seconds = 0.0
+        self.render_seconds = 0.0  # Wall time the caller spent rendering or waiting for the camera thread.
+        # The true ball (world x, y) when the frames handed over this tick were taken: scoring only.
+        self.frame_ball_truth: np.ndarray | None = None
+        self._pending: tuple[list[dict], np.ndarray] | None = None  # Capture-time facts of the frame in flight.
         self._ball = model.body("ball").id
         self._cameras = None
         self._fovy = math.radians(c.CAMERA_FOVY_DEG) / 2
         self._fovx = math.atan(math.tan(self._fovy) * c.CAMERA_WIDTH / c.CAMERA_HEIGHT)
         self.dump = None
         if self.level == "camera":
-            from render.head_cameras import HeadCameras
-
             self._camera_names = [model.camera(r.camera_id).name for r in robots]
-            self._cameras = HeadCameras(model, self._camera_names, c.CAMERA_WIDTH, c.CAMERA_HEIGHT,
-                                        fps=match.camera_hz)
+            if match.camera_thread:
+                from render.camera_thread import CameraThread
+
+                self._cameras = CameraThread(model, self._camera_names, c.CAMERA_WIDTH, c.CAMERA_HEIGHT)
+            else:
+                from render.head_cameras import HeadCameras
+
+                self._cameras = HeadCameras(model, self._camera_names, c.CAMERA_WIDTH, c.CAMERA_HEIGHT,
+                                            fps=match.camera_hz)
             if dump_camera is not None:
                 from switchsim.camera_dump import CameraDump
 
@@ -99,18 +110,44 @@ class Sensing:
                               yaw_rate=float(r.sensor(data, c.TRUNK_GYRO_SENSOR)[2]),
                               joints=data.qpos[r.joint_qpos].copy())
             if self.level == "camera":
-                if frame_due:
-                    t0 = _now()
-                    obs.image = self._cameras.render(data, self._camera_names[i])
-                    self.render_seconds += _now() - t0
-                    self.frames_rendered += 1
-                    self.last_images[i] = obs.image
+                pass  # Frames are attached below, once every robot's capture-time facts are known.
             elif self.level == "oracle":
                 obs.ball_percept = self._oracle(data, r, ball_world)
             else:
                 obs.ball_percept = BallPercept(world_to_team(r.slot.team, float(ball_world[0]), float(ball_world[1])))
             out.append(obs)
+        if self.level == "camera":
+            self._camera_frames(data, t, out, frame_due)
         return out
+
+    def _camera_frames(self, data: mujoco.MjData, t: float, obs: list[Observation], frame_due: bool) -> None:
+        """Attach camera frames: the one in flight (threaded) or one rendered now (synchronous)."""
+        t0 = _now()
+        self.frame_ball_truth = None
+        threaded = self.match.camera_thread
+        if threaded and self._pending is not None:
+            facts, ball = self._pending
+            images = self._cameras.collect()
+            self._pending = None
+            self._attach(obs, images, facts, ball)
+        if frame_due:
+            facts = [dict(t=o.t, pose=o.pose, joints=o.joints, trunk_height=o.trunk_height,
+                          trunk_roll=o.trunk_roll, trunk_pitch=o.trunk_pitch) for o in obs]
+            ball = data.xpos[self._ball, :2].copy()
+            if threaded:
+                self._cameras.submit(data.qpos)
+                self._pending = (facts, ball)
+            else:
+                self._attach(obs, self._cameras.render_all(data), facts, ball)
+        self.render_seconds += _now() - t0
+
+    def _attach(self, obs: list[Observation], images: dict, facts: list[dict], ball: np.ndarray) -> None:
+        for i, o in enumerate(obs):
+            image = images[self._camera_names[i]]
+            o.frame = CameraFrame(image=image, **facts[i])
+            self.last_images[i] = image
+        self.frames_rendered += len(obs)
+        self.frame_ball_truth = ball
 
     def _oracle(self, data, r, ball_world) -> BallPercept | None:
         """The true ball, with distance-proportional noise, when it is inside the camera's view cone."""

@@ -111,3 +111,17 @@ def test_turning_changes_heading_the_right_way(sim, omega):
     assert heading * omega > 0 and abs(heading) > 0.9
     x, y, _ = sim.pose
     assert math.hypot(x, y) < 0.1  # In place.
+
+
+def test_step_frames_equals_that_many_steps():
+    """The brain's buffered motion frames are exactly the per-tick walk, in one vectorised pass."""
+    one, many = OmniWalk(), OmniWalk()
+    commands = [WalkCommand(0.5, 0.1, 0.6), STOP, WalkCommand(-0.2, 0.3, -1.0), STOP]
+    for k in range(40):
+        command = commands[(k // 6) % len(commands)]
+        kwargs = dict(head=[0.1, -0.3, 0.0], roll=0.01, pitch=0.05, yaw_rate=0.2)
+        expected = np.array([one.step(command, **kwargs) for _ in range(4)])
+        got = many.step_frames(command, 4, **kwargs)
+        assert got.shape == (4, c.NUM_ACTUATORS)
+        np.testing.assert_array_equal(got, expected)
+    assert many.phase == one.phase and many.walking == one.walking

@@ -20,6 +20,9 @@ def test_defaults_are_valid():
     ("match", "opponents", "everyone", "'everyone'"),
     ("match", "seed", "zero", "seed='zero'"),
     ("radio", "loss", 1.5, "loss"),
+    ("match", "motion_frames", 0, "motion_frames=0"),
+    ("match", "motion_frames", 2.5, "motion_frames=2.5"),
+    ("match", "camera_thread", "yes", "camera_thread='yes'"),
 ])
 def test_invalid_values_are_named(section, key, value, fragment):
     with pytest.raises(config.ConfigError, match=None) as e:

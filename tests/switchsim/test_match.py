@@ -39,12 +39,14 @@ def test_ball_rolled_into_goal_is_counted():
     # The test rolls the ball (a referee-style placement with a velocity) at the yellow goal.
     m.place_ball(2.3, 0.0)
     m.data.qvel[m.world.ball_qvel] = 2.0
-    m.play(2.0)
+    while m.score["blue"] == 0 and m.data.time < 2.0:
+        m.tick()
     assert m.score["blue"] == 1
     goals = m.events.of_type("goal")
     assert goals and goals[0]["team"] == "blue"
-    # Paper rules: the ball went back to the centre.
-    assert np.hypot(*m.world.ball_position(m.data)[:2]) < 0.3
+    # Paper rules: the ball went back to the centre, at once.
+    assert m.events.of_type("ball_to_centre")[0]["t"] == goals[0]["t"]
+    assert np.hypot(*m.world.ball_position(m.data)[:2]) < 0.05
 
 
 @pytest.mark.slow
@@ -59,3 +61,17 @@ def test_dump_camera_writes_pngs(tmp_path):
     match.run(cfg, dump_camera=tmp_path / "frames")
     pngs = sorted((tmp_path / "frames" / "blue-2").glob("*.png"))
     assert pngs and pngs[0].stat().st_size > 0
+
+
+def test_threaded_cameras_give_the_same_match_every_time():
+    """Rendering on a worker thread must not let thread timing into the match."""
+    cfg = config.Config().replace(match={"perception": "camera", "seed": 5})
+    runs = []
+    for _ in range(2):
+        m = match.Match(cfg)
+        m.play(1.0)
+        runs.append((m.data.qpos.copy(), m.stats.frames, list(m.stats.detection_errors)))
+        m.close()
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+    assert runs[0][1:] == runs[1][1:]
+    assert runs[0][1] > 0  # Frames did reach the brains.

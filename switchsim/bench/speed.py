@@ -1,0 +1,332 @@
+"""Whole-match speed: game seconds per wall second, by perception level, against the physics limit and a peer.
+
+Rows, side by side in one run (choose some with `--rows`):
+
+- `paper-camera`, `paper-oracle`, `paper-global`: the paper's setup, one team
+  of 4 and no opponents, at each perception level;
+- `4v4-camera`, `4v4-global`: 4 against 4 (red plays `switch`);
+- `physics-4`, `physics-8`: raw `mujoco.mj_step` on our own composed 4- and
+  8-robot worlds, controls held (`switchsim.bench.physics.measure`): the
+  ceiling every match runs under;
+- `dm`: a peer, dm_control's locomotion soccer 2 against 2 with Ant walkers
+  and uniform random actions; game time = steps x control timestep. It renders
+  nothing (no camera observables, no GL context is made). Its soccer package
+  needs Pillow, which dm-control does not declare:
+  `pip install -e '.[bench]'`; without it the row is skipped with that hint.
+
+Each match row is built, warmed up for `--warmup` game seconds (not timed),
+then `Match.play(--seconds)` is timed. The second table splits each match
+row's wall time by stage from `Match.timings` (accumulated wall seconds per
+stage, zeroed after the warm-up): physics, rendering, detection, brains,
+radio, referee, logging, then any further stage the Match reports (such as
+sensing); "other" is the wall time minus the sum of them all.
+It prints figures only; nothing is asserted about speed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from typing import Any
+
+STAGES = ("physics", "rendering", "detection", "brains", "radio", "referee", "logging")
+
+# name -> (setup, team_size, opponents, perception); perception None: not a match row.
+_MATCH_ROWS = {
+    "paper-camera": ("paper: 4, no opponents", 4, "none", "camera"),
+    "paper-oracle": ("paper: 4, no opponents", 4, "none", "oracle"),
+    "paper-global": ("paper: 4, no opponents", 4, "none", "global"),
+    "4v4-camera": ("match: 4 against 4", 4, "switch", "camera"),
+    "4v4-global": ("match: 4 against 4", 4, "switch", "global"),
+}
+_PHYSICS_ROWS = {"physics-4": 4, "physics-8": 8}
+DM_ROW = "dm"
+ROWS = tuple(_MATCH_ROWS) + tuple(_PHYSICS_ROWS) + (DM_ROW,)
+INSTALL_HINT = "pip install -e '.[bench]' (or: pip install pillow)"
+
+
+class MissingDependency(RuntimeError):
+    """A package the dm_control row needs is not installed; the message says how to install it."""
+
+
+# --- Options --------------------------------------------------------------------------------------
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a positive, finite number")
+    return value
+
+
+def _non_negative_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"{text!r} must be zero or a positive, finite number")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be at least 1")
+    return value
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} must be zero or positive")
+    return value
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--seconds", type=_positive_float, default=20.0,
+                        help="game seconds timed per match row, after the warm-up (default 20)")
+    parser.add_argument("--warmup", type=_non_negative_float, default=1.0,
+                        help="game seconds played before timing each match row (default 1)")
+    parser.add_argument("--physics-seconds", type=_positive_float, default=10.0,
+                        help="game seconds of raw physics per physics row (default 10)")
+    parser.add_argument("--dm-steps", type=_positive_int, default=1000,
+                        help="env.step calls timed in the dm_control row (default 1000)")
+    parser.add_argument("--rows", nargs="+", choices=ROWS, default=list(ROWS), metavar="ROW",
+                        help="rows to run, from: " + " ".join(ROWS) + " (default all). Ratios whose "
+                             "reference row (physics-4/physics-8, dm) was not run print n/a")
+    parser.add_argument("--seed", type=_non_negative_int, default=0,
+                        help="seed of the matches and of the dm_control row (default 0)")
+
+
+def _validate(args: argparse.Namespace) -> None:
+    """The same checks as the option types, for a Namespace built in Python; exit status 2 on a bad one."""
+    problems = []
+    for name in ("seconds", "physics_seconds"):
+        v = getattr(args, name)
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            problems.append(f"--{name.replace('_', '-')} {v!r} must be a positive, finite number")
+    w = args.warmup
+    if not (isinstance(w, (int, float)) and math.isfinite(w) and w >= 0):
+        problems.append(f"--warmup {w!r} must be zero or a positive, finite number")
+    if not (isinstance(args.dm_steps, int) and args.dm_steps >= 1):
+        problems.append(f"--dm-steps {args.dm_steps!r} must be an integer of at least 1")
+    if not (isinstance(args.seed, int) and args.seed >= 0):
+        problems.append(f"--seed {args.seed!r} must be a non-negative integer")
+    bad = [r for r in args.rows if r not in ROWS]
+    if bad or not args.rows:
+        problems.append(f"--rows {' '.join(bad) or '(none)'}: choose from {' '.join(ROWS)}")
+    if problems:
+        print("switchsim bench speed: error: " + "; ".join(problems), file=sys.stderr)
+        raise SystemExit(2)
+
+
+# --- Measurements ---------------------------------------------------------------------------------
+
+def _zero(timings: Any) -> None:
+    """Zero a stage-timings dict in place (the Match keeps adding to the same one)."""
+    if isinstance(timings, dict):
+        for k in timings:
+            timings[k] = 0.0
+
+
+def measure_match(config, seconds: float, warmup_s: float = 1.0) -> dict[str, Any]:
+    """Build `Match(config)`, play `warmup_s` untimed, then time `play(seconds)`.
+
+    Returns `rtf` (game seconds per wall second), `wall_s`, `game_s`,
+    `build_s` (construction, not in `wall_s`), `robots`, and `timings`: a copy
+    of `match.timings` accumulated over the timed part only (wall seconds per
+    stage), or None when the Match does not expose it.
+    """
+    from switchsim.match import Match
+
+    start = time.perf_counter()
+    match = Match(config)
+    build = time.perf_counter() - start
+    try:
+        if warmup_s > 0:
+            match.play(warmup_s)
+        _zero(getattr(match, "timings", None))
+        t0 = float(match.data.time)
+        start = time.perf_counter()
+        match.play(seconds)
+        wall = time.perf_counter() - start
+        game = float(match.data.time) - t0
+        timings = getattr(match, "timings", None)
+        timings = {k: float(v) for k, v in timings.items()} if isinstance(timings, dict) else None
+        robots = len(match.robots)
+    finally:
+        close = getattr(match, "close", None)
+        if callable(close):
+            close()
+        else:
+            match.sensors.close()  # Frees the head cameras' GL contexts before the next row.
+    return {"rtf": game / wall if wall > 0 else math.inf, "wall_s": wall, "game_s": game,
+            "build_s": build, "robots": robots, "timings": timings}
+
+
+def measure_physics(robots: int, seconds: float) -> dict[str, Any]:
+    """Raw `mj_step` on our composed world with `robots` standing robots (blue first), controls held."""
+    from switchsim.bench import physics
+
+    blue, red = min(robots, 4), max(0, robots - 4)
+    steps_per_s, rtf = physics.measure(blue, red, seconds)
+    return {"rtf": rtf, "steps_per_s": steps_per_s, "game_s": seconds,
+            "wall_s": seconds / rtf if rtf > 0 else 0.0, "robots": robots}
+
+
+def _import_dm_soccer():
+    try:
+        from dm_control.locomotion import soccer as dm_soccer
+    except ImportError as e:
+        raise MissingDependency(f"dm_control's soccer cannot be imported ({e}); install the bench "
+                                f"extra: {INSTALL_HINT}") from e
+    return dm_soccer
+
+
+def measure_dm_control(steps: int, seed: int = 0, warmup_steps: int = 20) -> dict[str, Any]:
+    """dm_control locomotion soccer, 2 against 2 Ant walkers, uniform random actions within the action specs.
+
+    Only `env.step` is timed (actions are drawn and episode resets done
+    outside the clock). Game time = steps x `env.control_timestep()`. Returns
+    `rtf`, `wall_s`, `game_s`, `steps`, `control_timestep`,
+    `physics_timestep`, `resets` (episodes ended within the timed steps),
+    `robots` (4) and `rendered` (whether a GL context was made: it is not). Raises `MissingDependency` when the soccer package cannot
+    be imported (it needs Pillow).
+    """
+    import numpy as np
+
+    dm_soccer = _import_dm_soccer()
+    rng = np.random.default_rng(seed)
+    control_dt = 0.025  # dm_control soccer's default; read back from the env below.
+    time_limit = (steps + warmup_steps + 100) * control_dt
+    env = dm_soccer.load(team_size=2, time_limit=time_limit, walker_type=dm_soccer.WalkerType.ANT,
+                         random_state=np.random.RandomState(seed))
+    control_dt = float(env.control_timestep())
+    specs = env.action_spec()
+    lows = [np.broadcast_to(s.minimum, s.shape) for s in specs]
+    highs = [np.broadcast_to(s.maximum, s.shape) for s in specs]
+
+    def actions():
+        return [rng.uniform(lo, hi) for lo, hi in zip(lows, highs)]
+
+    env.reset()
+    for _ in range(warmup_steps):
+        if env.step(actions()).last():
+            env.reset()
+    wall, resets = 0.0, 0
+    for _ in range(steps):
+        a = actions()
+        t0 = time.perf_counter()
+        ts = env.step(a)
+        wall += time.perf_counter() - t0
+        if ts.last():  # A goal ends the episode (terminate_on_goal): reset off the clock.
+            resets += 1
+            env.reset()
+    game = steps * control_dt
+    rendered = getattr(env.physics, "_contexts", None) is not None  # A GL context made: something rendered.
+    physics_dt = float(env.physics.timestep())
+    env.close()
+    return {"rtf": game / wall if wall > 0 else math.inf, "wall_s": wall, "game_s": game, "steps": steps,
+            "control_timestep": control_dt, "physics_timestep": physics_dt,
+            "resets": resets, "robots": 4, "rendered": rendered}
+
+
+# --- The benchmark --------------------------------------------------------------------------------
+
+def _ratio(value: float | None, reference: float | None) -> str:
+    if value is None or reference is None or not reference > 0:
+        return "n/a"
+    return f"{value / reference:.2f}"
+
+
+def run(args: argparse.Namespace) -> int:
+    _validate(args)
+    from switchsim.config import Config, ConfigError
+
+    rows = [r for r in ROWS if r in set(args.rows)]  # Table order, each once.
+    results: dict[str, dict[str, Any]] = {}
+    notes: list[str] = []
+    failed = False
+    for name in rows:
+        print(f"[speed] {name} ...", file=sys.stderr, flush=True)
+        try:
+            if name in _MATCH_ROWS:
+                _, team, opponents, perception = _MATCH_ROWS[name]
+                config = Config().replace(match={
+                    "team_size": team, "opponents": opponents, "perception": perception, "seed": args.seed,
+                    "minutes": (args.warmup + args.seconds) / 60.0})
+                results[name] = measure_match(config, args.seconds, args.warmup)
+            elif name in _PHYSICS_ROWS:
+                results[name] = measure_physics(_PHYSICS_ROWS[name], args.physics_seconds)
+            else:
+                results[name] = measure_dm_control(args.dm_steps, args.seed)
+        except MissingDependency as e:
+            notes.append(f"{name}: skipped: {e}")
+        except ConfigError:
+            raise
+        except Exception as e:  # An unstable match, no GL context: say so, keep the other rows.
+            failed = True
+            notes.append(f"{name}: failed: {type(e).__name__}: {e}")
+
+    limit = {n: results[f"physics-{n}"]["rtf"] for n in (4, 8) if f"physics-{n}" in results}
+    dm = results.get(DM_ROW, {}).get("rtf")
+
+    print(f"{'row':<14} {'setup':<26} {'robots':>6} {'perception':<10} {'real-time':>10} "
+          f"{'vs physics':>10} {'vs dm 2v2':>9}")
+    for name in rows:
+        if name in _MATCH_ROWS:
+            setup, team, opponents, perception = _MATCH_ROWS[name]
+            robots = team * (1 if opponents == "none" else 2)
+        elif name in _PHYSICS_ROWS:
+            setup, perception, robots = "physics only (mj_step)", "-", _PHYSICS_ROWS[name]
+        else:
+            setup, perception, robots = "dm_control soccer, Ant", "-", 4
+        r = results.get(name)
+        if r is None:  # Skipped or failed: the reason is printed below the tables.
+            print(f"{name:<14} {setup:<26} {robots:>6} {perception:<10} {'n/a':>10} {'n/a':>10} {'n/a':>9}")
+            continue
+        vs_physics = "-" if name == DM_ROW else _ratio(r["rtf"], limit.get(r["robots"]))
+        print(f"{name:<14} {setup:<26} {r['robots']:>6} {perception:<10} {r['rtf']:>9.2f}x "
+              f"{vs_physics:>10} {_ratio(r['rtf'], dm):>9}")
+
+    matches = [n for n in rows if n in _MATCH_ROWS and n in results]
+    if matches:
+        # The brief's stages, then any further stage the Match reports (e.g. "sensing"); "other" is the rest.
+        extra = []
+        for n in matches:
+            extra += [k for k in (results[n]["timings"] or {}) if k not in STAGES and k not in extra]
+        stages = STAGES + tuple(extra)
+        print()
+        print("wall time by stage, % of each match row's timed wall time")
+        print(f"{'row':<14} {'wall s':>8} " + " ".join(f"{s:>9}" for s in stages) + f" {'other':>7}")
+        for name in matches:
+            r = results[name]
+            wall, timings = r["wall_s"], r["timings"]
+            if timings is None or wall <= 0:
+                cells = [f"{'n/a':>9}" for _ in stages] + [f"{'n/a':>7}"]
+            else:
+                cells = [f"{100 * timings[s] / wall:>8.1f}%" if s in timings else f"{'n/a':>9}" for s in stages]
+                other = wall - sum(timings.values())
+                cells.append(f"{100 * other / wall:>6.1f}%")
+            print(f"{name:<14} {wall:>8.2f} " + " ".join(cells))
+
+    if DM_ROW in results:
+        d = results[DM_ROW]
+        print()
+        print(f"dm_control: {d['steps']} steps x {d['control_timestep'] * 1000:g} ms control "
+              f"({d['physics_timestep'] * 1000:g} ms physics), {d['resets']} episode resets off the clock, "
+              f"{'rendered' if d['rendered'] else 'nothing rendered'}")
+    for note in notes:
+        print(note)
+    return 1 if failed else 0
