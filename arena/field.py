@@ -22,6 +22,10 @@ the field, y to the left, z up; L = length, W = width inside the lines):
 Contacts. Every geom of the world (carpet, walls, goals, posts, beacons, ball)
 has contype = 1 and conaffinity = `WORLD_CONAFFINITY` (bit 0 and every robot's
 bit); the composer gives each robot its own bit. Lines are visual only.
+
+Drawing. The fixed boxes and cylinders (lines, walls, goals, beacons) keep their
+names, sizes and contacts in the hidden group 3; what cameras draw is one mesh
+per material built from them (`arena.static_batch`), named `static_<material>`.
 """
 
 from __future__ import annotations
@@ -31,7 +35,7 @@ import math
 import mujoco
 import numpy as np
 
-from arena import colours
+from arena import colours, static_batch
 from arena.dimensions import BALL_MASS, BALL_RADIUS, DEFAULT_FIELD, FieldDimensions
 
 # --- Names (other modules look these up in the compiled model) ---------------
@@ -117,6 +121,9 @@ def build_field_spec(dims: FieldDimensions = DEFAULT_FIELD) -> mujoco.MjSpec:
         _add_goal(spec, dims, defender)
     _add_beacons(spec, dims)
     _add_ball(spec)
+    # Cameras draw the fixed geoms as one mesh per material (arena.static_batch: ~57 draw
+    # calls become ~6, the largest saving in a head-camera frame on the CPU).
+    static_batch.batch_static_visuals(spec, keep=(CARPET_GEOM,))
     return spec
 
 

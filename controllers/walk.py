@@ -150,6 +150,7 @@ class OmniWalk:
         self.limits = limits or WalkLimits()
         self.balance = balance or Balance()
         self.control_dt = control_dt
+        self._neutral_xy = [(float(x), float(y)) for x, y, _ in gait.neutral_feet(self.params)]
         self.reset()
 
     # --- State ---------------------------------------------------------------
@@ -263,7 +264,10 @@ class OmniWalk:
 
     def _feasible(self, v: np.ndarray) -> np.ndarray:
         """Scale a command down uniformly so no foot's stroke exceeds max_step_length."""
-        stroke = gait.max_stroke(*v, self.params)
+        # `gait.max_stroke` in scalar Python: this runs every brain step, on four feet.
+        vx, vy, omega = float(v[0]), float(v[1]), float(v[2])
+        stance = self.params.stance_time
+        stroke = stance * max(math.hypot(vx - omega * fy, vy + omega * fx) for fx, fy in self._neutral_xy)
         if stroke > self.params.max_step_length > 0:
             v = v * (self.params.max_step_length / stroke)
         return v

@@ -164,16 +164,17 @@ class BallFilter:
 
     def _correct(self, estimate: BallEstimate) -> bool:
         """Fold a measurement in; False if it was gated out."""
-        h = np.zeros((2, 4))
-        h[0, 0] = h[1, 1] = 1.0
+        # The measurement is the position, H = [I 0]: written out for the 2×2 innovation
+        # covariance instead of general matrix products (this runs every brain step).
         innovation = np.asarray(estimate.field_xy, dtype=float) - self._x[:2]
         s = self._p[:2, :2] + np.asarray(estimate.covariance, dtype=float)
-        s_inv = np.linalg.inv(s)
+        det = s[0, 0] * s[1, 1] - s[0, 1] * s[1, 0]
+        s_inv = np.array([[s[1, 1], -s[0, 1]], [-s[1, 0], s[0, 0]]]) / det
         if float(innovation @ s_inv @ innovation) > self.config.gate:
             return False
-        k = self._p @ h.T @ s_inv
+        k = self._p[:, :2] @ s_inv  # P Hᵀ S⁻¹, (4, 2).
         self._x = self._x + k @ innovation
-        self._p = (np.eye(4) - k @ h) @ self._p
+        self._p = self._p - k @ self._p[:2, :]  # (I − K H) P.
         self._p = 0.5 * (self._p + self._p.T)  # Keep it symmetric against round-off.
         speed = math.hypot(self._x[2], self._x[3])
         if speed > self.config.max_speed:
