@@ -17,9 +17,9 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $(STAMP)
 
-## run: play the default headless match and write its outputs under runs/default
+## run: play the default headless match and write its outputs and its video under runs/default
 run: $(STAMP)
-	$(BIN)/switchsim run --out runs/default
+	$(BIN)/switchsim run --out runs/default --video runs/default/match.mp4
 
 ## test: the whole test suite, slow tests included
 test: $(STAMP)

@@ -50,11 +50,72 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from switchsim import match
 
     config = config_from_args(args)
+    if args.video is not None:
+        from render import video
+
+        _render_errors(video.check_out_path, args.video)  # Before the match, not after it.
+        if not _trace_hz_in_file(args):
+            # The default 10 Hz trace makes a choppy video; more samples cost little.
+            config = config.replace(match={"trace_hz": video.VIDEO_TRACE_HZ})
     summary = match.run(config, out_dir=args.out, progress=not args.quiet,
                         dump_camera=args.dump_camera)
     if not args.quiet:
         print(match.format_summary(summary, args.out))
+    if args.video is not None and "game_time_s" in summary:
+        status = _render(args.out, args.video, quiet=args.quiet)
+        if status != EXIT_OK:
+            return status
     return EXIT_OK if summary.get("complete") else EXIT_FAILED
+
+
+def _trace_hz_in_file(args: argparse.Namespace) -> bool:
+    """Whether the user chose match.trace_hz (in --config's file)."""
+    if not getattr(args, "config", None):
+        return False
+    import pathlib
+
+    return "trace_hz" in cfg.read_toml(pathlib.Path(args.config)).get("match", {})
+
+
+def _render_errors(function, *a, **kw):
+    """Call a render function; its RenderError (a bad run folder or option) becomes a ConfigError (exit 2)."""
+    from render.replay import RenderError
+
+    try:
+        return function(*a, **kw)
+    except RenderError as e:
+        raise cfg.ConfigError(str(e)) from None
+
+
+def _render(run_dir, out, camera: str = "broadcast", size=None, fps=None, head=None, quiet: bool = False) -> int:
+    from render import video
+    from render.head_cameras import HeadCameraError
+
+    size = video.DEFAULT_SIZE if size is None else _render_errors(video.parse_size, size)
+    try:
+        info = _render_errors(video.render_video, run_dir, out, camera=camera, size=size, fps=fps, head=head,
+                              progress=not quiet)
+    except HeadCameraError as e:
+        print(f"switchsim: cannot render: {e}", file=sys.stderr)
+        return EXIT_FAILED
+    if not quiet:
+        print(f"  video              {info.path} ({info.frames} frames, {info.width}x{info.height}, "
+              f"{info.fps:g} fps, H.264; rendered in {info.wall_s:.1f} s)")
+    return EXIT_OK
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    return _render(args.dir, args.out, camera=args.camera, size=args.size, fps=args.fps, head=args.head,
+                   quiet=args.quiet)
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from render import plots
+
+    paths = _render_errors(plots.plot_run, args.dir, args.out)
+    for path in paths:
+        print(path)
+    return EXIT_OK
 
 
 def _cmd_scenario(args: argparse.Namespace) -> int:
@@ -69,6 +130,12 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     return args.bench_run(args)
+
+
+def _cmd_experiment(args: argparse.Namespace) -> int:
+    from switchsim.experiment import commands  # Each experiment loads MuJoCo, scipy... only when it runs.
+
+    return commands.run(args)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -86,6 +153,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", metavar="DIR", default="runs/latest", help="output folder (default runs/latest)")
     run.add_argument("--dump-camera", metavar="DIR",
                      help="write a sample of each robot's head-camera frames as PNG, detections drawn")
+    run.add_argument("--video", metavar="FILE.mp4",
+                     help="afterwards, render the match to this H.264 MP4 (see `switchsim render`); "
+                          "records the trace at 25 Hz unless the configuration file sets match.trace_hz")
     run.add_argument("--quiet", action="store_true", help="no progress bar and no summary on screen")
     run.set_defaults(func=_cmd_run)
 
@@ -96,6 +166,29 @@ def build_parser() -> argparse.ArgumentParser:
     scen.add_argument("--quiet", action="store_true", help="no progress bar and no summary on screen")
     scen.set_defaults(func=_cmd_scenario)
 
+    render = sub.add_parser("render", help="render a finished run to an MP4 video",
+                            description="Replay a run's trace.npz into a fresh world and render it with "
+                                        "overlays (names, roles, targets, ball, score, clock) to an H.264 "
+                                        "MP4 (yuv420p, faststart) that browsers play.")
+    render.add_argument("dir", metavar="DIR", help="the --out folder of `switchsim run` (summary.json, trace.npz)")
+    render.add_argument("--out", metavar="FILE.mp4", help="the video file (default DIR/match.mp4)")
+    render.add_argument("--camera", default="broadcast", choices=("broadcast", "top"),
+                        help="broadcast (from the stand, the default) or top (straight down)")
+    render.add_argument("--size", metavar="WxH", help="frame size in pixels, both even (default 640x360)")
+    render.add_argument("--fps", type=float, metavar="N",
+                        help="frames per game second (default: the trace's rate, one frame per sample)")
+    render.add_argument("--head", metavar="ROBOT",
+                        help="also show this robot's head camera (e.g. blue/2) and its ball detection")
+    render.add_argument("--quiet", action="store_true", help="no progress bar and no report on screen")
+    render.set_defaults(func=_cmd_render)
+
+    plot = sub.add_parser("plot", help="plot a finished run: role timeline and role heat map",
+                          description="Write PNGs of a run: each robot's role over time with the goals, and "
+                                      "where each role stood on the field.")
+    plot.add_argument("dir", metavar="DIR", help="the --out folder of `switchsim run`")
+    plot.add_argument("--out", metavar="PLOTDIR", help="folder for the PNGs (default DIR/plots)")
+    plot.set_defaults(func=_cmd_plot)
+
     bench = sub.add_parser("bench", help="benchmarks that measure and print (no assertions)")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH")
     bench_sub.required = True
@@ -105,6 +198,16 @@ def build_parser() -> argparse.ArgumentParser:
         b = bench_sub.add_parser(name, help=help_text, description=help_text)
         add_arguments(b)
         b.set_defaults(func=_cmd_bench, bench_run=run_bench)
+
+    experiment = sub.add_parser(
+        "experiment", help="many matches in parallel, stored in SQLite, summarised with 95%% intervals",
+        description="Experiments of many matches: played in worker processes (or on Ray), each stored in an "
+                    "SQLite database as it ends (a rerun plays only the missing ones), then summarised "
+                    "(README, 'Experiments').")
+    from switchsim.experiment import commands as experiment_commands  # Light: no MuJoCo until one runs.
+
+    experiment_commands.add_subcommands(experiment)
+    experiment.set_defaults(func=_cmd_experiment)
     return parser
 
 

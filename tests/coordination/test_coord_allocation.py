@@ -13,7 +13,7 @@ from coordination.config import CoordinationConfig
 from coordination.roles import Role
 from coordination.utilities import RobotInput, utility
 
-CFG = CoordinationConfig()
+CFG = CoordinationConfig(rec=0.3)  # The numbers below were worked out with REC = 0.3 m.
 F = DEFAULT_FIELD
 S, D, P, G = Role.STRIKER, Role.DEFENDER, Role.SUPPORTER, Role.GOALKEEPER
 

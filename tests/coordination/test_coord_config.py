@@ -11,7 +11,7 @@ def test_defaults_are_valid_and_documented_choices():
     c = CoordinationConfig()
     assert c.strategy == "switch"
     assert c.angle_term == "goal_alignment"
-    assert c.rec == pytest.approx(0.3)
+    assert c.rec == pytest.approx(0.6)
     assert c.message_period == pytest.approx(0.2)
     assert c.lost_ball_distance > math.hypot(6.0, 4.0)  # Larger than the carpet's diagonal.
     RadioConfig()

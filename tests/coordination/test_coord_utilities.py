@@ -11,7 +11,7 @@ from coordination.utilities import (RobotInput, angle_facing, angle_goal_alignme
                                     defender_utility, effective_ball_distance, striker_utility,
                                     supporter_utility, utility, utility_rows, wrap_angle)
 
-CFG = CoordinationConfig()  # w_d = w_a = 1, REC = 0.3.
+CFG = CoordinationConfig(rec=0.3)  # w_d = w_a = 1; the numbers below use REC = 0.3.
 L2 = DEFAULT_FIELD.half_length  # 2.7 m.
 
 

@@ -12,7 +12,7 @@ from coordination.radio import Radio
 from coordination.roles import Role
 from coordination.world_model import SharedBall, WorldModel, fuse_ball
 
-CFG = CoordinationConfig()
+CFG = CoordinationConfig(rec=0.3)  # The numbers below were worked out with REC = 0.3 m.
 S, D, P, G = Role.STRIKER, Role.DEFENDER, Role.SUPPORTER, Role.GOALKEEPER
 
 
