@@ -178,9 +178,9 @@ def foot_locus(leg_phase: np.ndarray, steps: np.ndarray, params: TrotParams,
     feet = neutral_feet(params)
     stance = leg_phase < params.duty
     # Stance: straight back along the ground at constant speed, from +step/2 to -step/2.
-    s = np.clip(leg_phase / params.duty, 0.0, 1.0)
+    s = np.minimum(np.maximum(leg_phase / params.duty, 0.0), 1.0)
     # Swing: forward from -step/2 to +step/2 with zero speed at both ends, lifted on a half sine.
-    u = np.clip((leg_phase - params.duty) / (1.0 - params.duty), 0.0, 1.0)
+    u = np.minimum(np.maximum((leg_phase - params.duty) / (1.0 - params.duty), 0.0), 1.0)
     along = np.where(stance, 0.5 - s, -0.5 + 0.5 * (1.0 - np.cos(np.pi * u)))
     height = np.where(stance, 0.0, lift * params.step_height * np.sin(np.pi * u))
     out = np.broadcast_to(feet, leg_phase.shape + (3,)).copy()
@@ -196,7 +196,9 @@ def level_to_trunk(points: np.ndarray, pitch: float) -> np.ndarray:
     x, y, z = points[..., 0], points[..., 1], points[..., 2]
     # Nose down by `pitch` is a rotation of the trunk by +pitch about +y; a
     # level-frame vector seen from the trunk is rotated by -pitch.
-    return np.stack([cp * x - sp * z, y, sp * x + cp * z], axis=-1)
+    out = np.empty(points.shape)
+    out[..., 0], out[..., 1], out[..., 2] = cp * x - sp * z, y, sp * x + cp * z
+    return out
 
 
 def trunk_to_level(points: np.ndarray, pitch: float) -> np.ndarray:

@@ -25,7 +25,8 @@ _UPPER = np.array([c.JOINT_RANGES[j][1] for j in c.HEAD_JOINTS])
 
 def clip_head(angles) -> np.ndarray:
     """Clip (neck_tilt, head_pan, head_nod) to the joint ranges."""
-    return np.clip(np.asarray(angles, dtype=float), _LOWER, _UPPER)
+    # np.minimum/np.maximum rather than np.clip: cheaper on three numbers, every brain step.
+    return np.minimum(np.maximum(np.asarray(angles, dtype=float), _LOWER), _UPPER)
 
 
 class HeadTracker:
@@ -55,7 +56,7 @@ class HeadTracker:
     def step(self, pose: tuple[float, float, float], point: tuple[float, ...]) -> np.ndarray:
         goal = self.aim(pose, point)
         limit = self.max_rate * self.control_dt
-        self.angles = clip_head(self.angles + np.clip(goal - self.angles, -limit, limit))
+        self.angles = clip_head(self.angles + np.minimum(np.maximum(goal - self.angles, -limit), limit))
         return self.angles.copy()
 
 

@@ -23,6 +23,7 @@ the real robot walks on.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -74,12 +75,23 @@ class IKResult:
     Attributes:
         q: joint angles, shape (..., 4, 3), radians, always inside the joint
             limits (clipped where the exact solution lies outside them).
+        target: the paw targets asked for, shape (..., 4, 3).
         reachable: shape (..., 4), True where the target is reached exactly
-            (within 1 µm) by angles inside the limits.
+            (within 1 µm) by angles inside the limits. Computed on first use
+            (a forward-kinematics check the walk does not need every tick).
     """
 
     q: np.ndarray
-    reachable: np.ndarray
+    target: np.ndarray
+
+    @functools.cached_property
+    def reachable(self) -> np.ndarray:
+        return np.linalg.norm(forward(self.q) - self.target, axis=-1) <= _REACH_TOLERANCE
+
+
+def _clip(x: np.ndarray, lo, hi) -> np.ndarray:
+    # np.minimum/np.maximum: a few microseconds cheaper than np.clip on these tiny arrays.
+    return np.minimum(np.maximum(x, lo), hi)
 
 
 def inverse(p: np.ndarray) -> IKResult:
@@ -97,28 +109,31 @@ def inverse(p: np.ndarray) -> IKResult:
     """
     p = np.asarray(p, dtype=float)
     d = p - HIPS
-    dist2 = np.sum(d * d, axis=-1)
+    dx, dy, dz = d[..., 0], d[..., 1], d[..., 2]
+    dist2 = dx * dx + dy * dy + dz * dz
     # Knee from the hip-to-paw distance (law of cosines), flexed branch q3 >= 0.
     cos_q3 = (dist2 - L1 ** 2 - L2 ** 2) / (2 * L1 * L2)
-    q3 = np.arccos(np.clip(cos_q3, -1.0, 1.0))
+    q3 = np.arccos(_clip(cos_q3, -1.0, 1.0))
     vx = KNEE_SIGN * L2 * np.sin(q3)
     r = L1 + L2 * np.cos(q3)
     # Abductor from the lateral offset: y = side·r·sin q2.
-    sin_q2 = np.where(r > 1e-9, SIDE_SIGN * d[..., 1] / np.maximum(r, 1e-9), 0.0)
-    q2 = np.arcsin(np.clip(sin_q2, -1.0, 1.0))
+    sin_q2 = np.where(r > 1e-9, SIDE_SIGN * dy / np.maximum(r, 1e-9), 0.0)
+    q2 = np.arcsin(_clip(sin_q2, -1.0, 1.0))
     w = r * np.cos(q2)
     # Rotator: (x, z) is (vx, -w) rotated by q1 in the pitch plane.
-    q1 = np.arctan2(d[..., 2], d[..., 0]) - np.arctan2(-w, vx)
+    pitch_angle = np.arctan2(dz, dx)
+    q1 = pitch_angle - np.arctan2(-w, vx)
     q1 = (q1 + np.pi) % (2 * np.pi) - np.pi
     # Where the abductor limit binds, re-aim the rotator for the clipped roll so
     # the paw still lands as close as it can in the pitch plane.
-    q2c = np.clip(q2, JOINT_LOWER[..., 1], JOINT_UPPER[..., 1])
-    q1 = np.where(q2c != q2, np.arctan2(d[..., 2], d[..., 0]) - np.arctan2(-r * np.cos(q2c), vx), q1)
-    q1 = (q1 + np.pi) % (2 * np.pi) - np.pi
-    q = np.stack([q1, q2c, q3], axis=-1)
-    q_clipped = np.clip(q, JOINT_LOWER, JOINT_UPPER)
-    miss = np.linalg.norm(forward(q_clipped) - p, axis=-1)
-    return IKResult(q=q_clipped, reachable=miss <= _REACH_TOLERANCE)
+    q2c = _clip(q2, JOINT_LOWER[..., 1], JOINT_UPPER[..., 1])
+    bound = q2c != q2
+    if bound.any():
+        q1 = np.where(bound, pitch_angle - np.arctan2(-r * np.cos(q2c), vx), q1)
+        q1 = (q1 + np.pi) % (2 * np.pi) - np.pi
+    q = np.empty(p.shape)
+    q[..., 0], q[..., 1], q[..., 2] = q1, q2c, q3
+    return IKResult(q=_clip(q, JOINT_LOWER, JOINT_UPPER), target=p)
 
 
 def leg_angles_to_ctrl(q: np.ndarray) -> np.ndarray:

@@ -161,13 +161,20 @@ class OmniWalk:
         self.velocity = np.zeros(3)  # The acceleration-limited command [vx, vy, omega] now in force.
         self.walking = False
         self.yaw_error = 0.0  # Radians: integrated (commanded - measured) yaw rate.
-        self.last_reachable = np.ones(len(c.LEGS), dtype=bool)
+        self._last_ik = None
         self.last_feet = self._feet(np.zeros((4, 2)), lift=0.0, roll=0.0, pitch=0.0)
 
     @property
     def command(self) -> WalkCommand:
         """The command in force now (after the acceleration limits)."""
         return WalkCommand(*map(float, self.velocity))
+
+    @property
+    def last_reachable(self) -> np.ndarray:
+        """Per leg, whether the last tick's paw target was reached exactly (all True before any step)."""
+        if self._last_ik is None:
+            return np.ones(len(c.LEGS), dtype=bool)
+        return self._last_ik.reachable[-1]
 
     @property
     def standing(self) -> bool:
@@ -247,7 +254,7 @@ class OmniWalk:
         feet = self._feet_at(np.array(phases), steps, np.array(lifts), roll, pitch)
         self.last_feet = feet[-1]
         ik = lk.inverse(feet)
-        self.last_reachable = ik.reachable[-1]
+        self._last_ik = ik
         head = DEFAULT_HEAD if head is None else np.clip(np.asarray(head, dtype=float), HEAD_LOWER, HEAD_UPPER)
         out = np.empty((frames, 15))
         out[:, :12] = lk.leg_angles_to_ctrl(ik.q)
