@@ -81,7 +81,9 @@ class Brain:
         self.head_tracker = head_lib.HeadTracker(control_dt=think_dt)
         self.head_scan = head_lib.HeadScan(control_dt=think_dt)
         self.goalkeeper = skills.Goalkeeper(goal=(-dims.half_length, 0.0))
-        self.striker = skills.Striker(target=(dims.half_length, 0.0))
+        # Aim at the middle of the goal's interior, not its mouth: a ball lying on the goal line
+        # must still be pushed in, not back out toward the mouth's centre.
+        self.striker = skills.Striker(target=(dims.half_length + dims.goal_depth / 2, 0.0))
         self.goto = skills.GoToPose((0.0, 0.0, 0.0))
         self.last_detection = None
         self.detect_seconds = 0.0  # Wall time in the detector, for the match's stage timings.

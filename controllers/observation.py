@@ -1,4 +1,4 @@
-"""What a brain is given each control tick, and what it gives back.
+"""What a brain is given at each brain step (every 32 ms by default), and what it gives back.
 
 A brain sees only what a real ERS-7 would have: its own camera image (or, at
 the cheaper perception levels, a ball percept standing in for it), its own
@@ -52,7 +52,7 @@ class CameraFrame:
 
 @dataclasses.dataclass
 class Observation:
-    """One control tick's inputs to a brain.
+    """One brain step's inputs to a brain.
 
     Attributes:
       t: game time, seconds.
@@ -88,10 +88,11 @@ class Observation:
 
 @dataclasses.dataclass
 class Action:
-    """A brain's outputs for one tick.
+    """A brain's outputs for one step.
 
     Attributes:
-      ctrl: the 15 position-servo targets, radians, in actuator order.
+      ctrl: the position-servo targets for the coming motion frames, radians,
+        shape (motion_frames, 15): one row per 8 ms control tick, actuator order.
       message: the `CoordinationMessage` to broadcast now, or None.
       role: the role this robot believes it holds (`coordination.roles.Role`), or None.
       target: the pose its role asks for (team frame), or None.

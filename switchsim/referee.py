@@ -1,7 +1,7 @@
 """The referee: goals, ball out, penalties and fallen robots.
 
 The referee reads the simulator's truth (it is the only one that may) once per
-control tick and returns its `Decision`s; the match applies them. Its only
+brain step (32 ms by default) and returns its `Decision`s; the match applies them. Its only
 physical powers are the named teleports of the rules: placing the ball, and
 placing a penalised or long-fallen robot.
 
@@ -89,7 +89,7 @@ class _Timer:
 
 
 class Referee:
-    """Watches one match; `observe(...)` once a control tick returns the decisions.
+    """Watches one match; `observe(...)` once a brain step returns the decisions.
 
     Args:
       dims: the field.

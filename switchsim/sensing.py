@@ -29,7 +29,7 @@ ORACLE_MAX_RANGE = 4.0  # Metres: beyond this an oracle camera would not resolve
 
 
 class Sensing:
-    """Builds every robot's observation each control tick.
+    """Builds every robot's observation at each brain step (every `motion_frames` control ticks).
 
     Args:
       model: the compiled world.
