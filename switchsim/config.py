@@ -92,6 +92,8 @@ class MatchConfig:
       pose_noise_xy: standard deviation of each robot's own-position noise, metres.
       pose_noise_heading: standard deviation of its heading noise, radians.
       trace_hz: rate of the time series in trace.npz, per second.
+      stuck_ball_s: the referee puts a ball that has not moved 5 cm for this
+        many seconds back into play, as an out ball; 0 turns the rule off.
     """
 
     minutes: float = 3.0
@@ -109,6 +111,7 @@ class MatchConfig:
     pose_noise_xy: float = 0.02
     pose_noise_heading: float = 0.02
     trace_hz: float = 10.0
+    stuck_ball_s: float = 20.0
 
     def __post_init__(self):
         _positive("match.minutes", self.minutes)
@@ -137,6 +140,7 @@ class MatchConfig:
         _non_negative("match.pose_noise_xy", self.pose_noise_xy)
         _non_negative("match.pose_noise_heading", self.pose_noise_heading)
         _positive("match.trace_hz", self.trace_hz)
+        _non_negative("match.stuck_ball_s", self.stuck_ball_s)
 
     @property
     def duration_s(self) -> float:

@@ -109,7 +109,7 @@ class Match:
                 estimate=EstimateConfig(localisation_sigma_xy=mc.pose_noise_xy,
                                         localisation_sigma_theta=mc.pose_noise_heading)))
         self.sensors = sensing.Sensing(self.model, self.robots, mc, self.dims, self.rng, dump_camera)
-        self.referee = referee_lib.Referee(self.dims, slots, mc.rules)
+        self.referee = referee_lib.Referee(self.dims, slots, mc.rules, stuck_ball_s=mc.stuck_ball_s)
         self.stats = stats_lib.MatchStats(self.model, self.robots, self.dims)
         self.stats.attach_events(self.events)
         self.trace = _Trace()
@@ -128,6 +128,7 @@ class Match:
     def place_ball(self, x: float, y: float) -> None:
         """Referee: put the ball at rest at (x, y) on the carpet (world frame)."""
         self.world.place_ball(self.data, x, y)
+        self.referee.ball_placed()
 
     def place_robot(self, i: int, x: float, y: float, heading: float) -> None:
         """Referee: stand robot i at (x, y, heading) (world frame) in its home posture, at rest."""
@@ -273,7 +274,7 @@ class Match:
                     self.place_ball(0.0, 0.0)
                     self.stats.on_kickoff(t)
                     self.events.add(t, "ball_to_centre")
-            elif d.kind == "ball_out":
+            elif d.kind in ("ball_out", "ball_stuck"):
                 self.place_ball(*d.fields["restart"])
                 self.stats.on_restart(t)
             elif d.kind == "penalty" and d.fields["applied"]:

@@ -20,6 +20,11 @@ Rules (DESIGN.md §4; the 2006–2007 Four-Legged League, simplified):
     the other;
   * ball holding: one robot in contact with the ball for more than 3 s.
 - A robot fallen for more than 10 s is stood up by the referee where it lies.
+- Stuck ball: a ball that has not moved 5 cm in 20 s (`[match] stuck_ball_s`;
+  0 turns the rule off) (wedged against a wall,
+  a post or a jam of robots, or resting on a goal line out of every robot's
+  reach) is put back as an out ball is, 0.5 m inside the nearest lines — what
+  a human referee does so the game goes on. Counted in the summary.
 """
 
 from __future__ import annotations
@@ -41,6 +46,8 @@ OUT_INSIDE = 0.5  # Metres inside the line where an out ball returns.
 OUT_BACK = 1.0  # Metres toward the last toucher's own goal.
 PUSH_SPEED = 0.03  # m/s: closing speed along the line between two robots that counts as driving.
 CONTACT_GAP = 0.1  # Seconds: a contact broken for less than this still counts as continuous.
+STUCK_BALL_TIME = 20.0  # Seconds without the ball moving STUCK_BALL_DISTANCE before the referee moves it (default).
+STUCK_BALL_DISTANCE = 0.05  # Metres.
 
 
 @dataclasses.dataclass(frozen=True)
@@ -95,10 +102,13 @@ class Referee:
       dims: the field.
       robots: (team, player) of every robot, in the match's robot order.
       rules: "paper" or "league".
+      stuck_ball_s: seconds a resting ball may lie before the referee moves it; 0 never.
     """
 
-    def __init__(self, dims: FieldDimensions, robots: list[tuple[str, int]], rules: str):
+    def __init__(self, dims: FieldDimensions, robots: list[tuple[str, int]], rules: str,
+                 stuck_ball_s: float = STUCK_BALL_TIME):
         self.dims = dims
+        self.stuck_ball_s = stuck_ball_s
         self.robots = robots
         self.rules = rules
         n = len(robots)
@@ -110,7 +120,8 @@ class Referee:
         self._illegal = [False] * n
         self.penalised_until = [-math.inf] * n
         self._pushing_called: set[tuple[int, int]] = set()
-        self.counts = {"illegal_defender": 0, "pushing": 0, "ball_holding": 0, "stand_up": 0}
+        self.counts = {"illegal_defender": 0, "pushing": 0, "ball_holding": 0, "stand_up": 0, "ball_stuck": 0}
+        self._ball_anchor: tuple[float, np.ndarray] | None = None  # (since when, where) the ball rests.
 
     def is_penalised(self, i: int, t: float) -> bool:
         return t < self.penalised_until[i]
@@ -144,6 +155,12 @@ class Referee:
             decisions.append(Decision("ball_out", {"line": line, "at": [round(float(ball[0]), 3),
                                                                           round(float(ball[1]), 3)],
                                                    "last_touch": self.last_touch, "restart": [x, y]}))
+            self._ball_anchor = None
+        elif self.stuck_ball_s > 0 and self._ball_stuck(t, ball):
+            x, y = out_restart_position(ball, None, self.dims)
+            self.counts["ball_stuck"] += 1
+            decisions.append(Decision("ball_stuck", {"at": [round(float(ball[0]), 3), round(float(ball[1]), 3)],
+                                                     "restart": [x, y]}))
 
         for i, (team_i, player) in enumerate(self.robots):
             if self.is_penalised(i, t):
@@ -188,6 +205,21 @@ class Referee:
                                                    teammates=self.robots[i][0] == self.robots[j][0]))
                 self._push_timers[(i, j)] = _Timer()
         return decisions
+
+    def _ball_stuck(self, t: float, ball: np.ndarray) -> bool:
+        """Whether the ball has rested within STUCK_BALL_DISTANCE for `stuck_ball_s` (then the clock restarts)."""
+        xy = np.asarray(ball[:2], dtype=float)
+        if self._ball_anchor is None or float(np.hypot(*(xy - self._ball_anchor[1]))) > STUCK_BALL_DISTANCE:
+            self._ball_anchor = (t, xy.copy())
+            return False
+        if t - self._ball_anchor[0] > self.stuck_ball_s:
+            self._ball_anchor = None
+            return True
+        return False
+
+    def ball_placed(self) -> None:
+        """The ball was put somewhere by hand (a goal, a restart, a scenario): its rest clock starts over."""
+        self._ball_anchor = None
 
     def _penalty(self, i: int, offence: str, t: float, **extra: Any) -> Decision:
         self.counts[offence] += 1

@@ -205,6 +205,7 @@ class MatchStats:
             "falls": self.fall_count,
             "referee_stand_ups": referee.counts["stand_up"],
             "ball_outs": len(events.of_type("ball_out")),
+            "ball_stuck_restarts": referee.counts["ball_stuck"],
             "messages": counters,
             "detections": {
                 "frames": self.frames,

@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from arena.dimensions import DEFAULT_FIELD
+from arena.dimensions import BALL_RADIUS, DEFAULT_FIELD
+from switchsim.referee import Referee
 from switchsim import config, match, referee
 
 
@@ -60,3 +61,21 @@ def test_same_seed_same_summary():
         for key in ("wall_time_s", "real_time_factor"):
             s.pop(key)
     assert a == b
+
+
+def test_a_ball_at_rest_for_too_long_is_put_back_into_play():
+    ref = Referee(DEFAULT_FIELD, [("blue", 1), ("blue", 2)], "paper", stuck_ball_s=20.0)
+    ball = np.array([-2.74, -1.54, BALL_RADIUS])  # On the goal line by the corner, out of reach.
+    xy = np.array([[-2.4, 0.0], [-2.9, -1.3]])
+    still = np.zeros((2, 2))
+    calls = []
+    for k in range(0, 700):  # 22.4 s in 32 ms steps.
+        calls += ref.observe(k * 0.032, ball, xy, still, [False, False], set(), set())
+    stuck = [d for d in calls if d.kind == "ball_stuck"]
+    assert len(stuck) == 1 and ref.counts["ball_stuck"] == 1
+    x, y = stuck[0].fields["restart"]
+    assert abs(x) <= DEFAULT_FIELD.half_length - 0.5 + 1e-9 and abs(y) <= DEFAULT_FIELD.half_width - 0.5 + 1e-9
+    # A ball that keeps moving, or a referee told not to, never calls it.
+    off = Referee(DEFAULT_FIELD, [("blue", 1)], "paper", stuck_ball_s=0.0)
+    assert not [d for k in range(700) for d in off.observe(k * 0.032, ball, xy[:1], still[:1], [False], set(),
+                                                            set()) if d.kind == "ball_stuck"]
