@@ -17,7 +17,9 @@ llvmpipe's rasterising (measured with `switchsim bench speed`).
 
 from __future__ import annotations
 
+import atexit
 import threading
+import weakref
 
 import mujoco
 import numpy as np
@@ -48,13 +50,20 @@ class CameraThread:
         self._job = threading.Event()
         self._done = threading.Event()
         self._ready = threading.Event()
-        self._stop = False
+        self._stopping = threading.Event()
         self._pending = False
         self._images: dict[str, np.ndarray] | None = None
         self._error: BaseException | None = None
         self.render_seconds = 0.0  # Wall time the thread spent rendering (overlapped with the caller).
         self._thread = threading.Thread(target=self._run, name="head-cameras", daemon=True)
         self._thread.start()
+        # Stop the thread (and free its GL context on the thread that owns it) when this object
+        # goes away or, at the latest, when the interpreter exits: a GL context torn down by the
+        # interpreter's shutdown while its thread sleeps crashes the process.
+        self._finalizer = weakref.finalize(self, _shutdown, self._job, self._stopping, self._thread)
+        # Registered after `mujoco.egl` registered its own exit hook, so it runs first (LIFO),
+        # while the EGL display is still there.
+        atexit.register(self._finalizer)
         self._ready.wait()
         if self._error is not None:
             error, self._error = self._error, None
@@ -70,7 +79,7 @@ class CameraThread:
         """Start rendering every camera for the pose `qpos`; returns at once."""
         if self._pending:
             raise RuntimeError("CameraThread.submit: collect() the previous frame first")
-        if self._stop:
+        if self._stopping.is_set():
             raise RuntimeError("CameraThread is closed")
         np.copyto(self._snapshot.qpos, qpos)
         self._pending = True
@@ -103,7 +112,7 @@ class CameraThread:
             while True:
                 self._job.wait()
                 self._job.clear()
-                if self._stop:
+                if self._stopping.is_set():
                     break
                 try:
                     t0 = perf_counter()
@@ -115,18 +124,26 @@ class CameraThread:
                     self._error = e
                 self._done.set()
         finally:
-            cameras.close()
+            try:
+                cameras.close()
+            except Exception:  # At interpreter exit the EGL display may already be gone.
+                pass
 
     def close(self) -> None:
         """Stop the thread and free its GL context (idempotent)."""
-        if self._stop:
-            return
-        self._stop = True
-        self._job.set()
-        self._thread.join()
+        self._finalizer()
+        atexit.unregister(self._finalizer)
 
     def __enter__(self) -> "CameraThread":
         return self
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _shutdown(job: threading.Event, stopping: threading.Event, thread: threading.Thread) -> None:
+    """Ask the camera thread to finish and wait for it (it closes its cameras itself)."""
+    stopping.set()
+    job.set()
+    if thread.is_alive() and thread is not threading.current_thread():
+        thread.join()

@@ -68,3 +68,23 @@ def test_unknown_camera_is_reported_in_the_callers_thread(world):
     w, _ = world
     with pytest.raises(ValueError, match="not in the model"):
         CameraThread(w.model, ["nobody/head_camera"])
+
+
+def test_a_process_that_never_closes_its_cameras_still_exits_cleanly():
+    """The thread's GL context is freed before the interpreter tears EGL down (no crash at exit)."""
+    import subprocess
+    import sys
+
+    code = ("from arena import composer\n"
+            "import mujoco\n"
+            "from render.camera_thread import CameraThread\n"
+            "w = composer.compose(blue=1, red=0)\n"
+            "d = mujoco.MjData(w.model)\n"
+            "c = CameraThread(w.model, [w.model.camera(w.indices[w.robots[0]].camera_id).name])\n"
+            "c.submit(d.qpos)\n"
+            "c.collect()\n")
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    done = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "PYTHONPATH": root})
+    assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr
