@@ -27,6 +27,7 @@ import numpy as np
 from arena.dimensions import BALL_RADIUS, FieldDimensions
 from controllers import head as head_lib
 from controllers import skills
+from controllers import walk as walk_lib
 from controllers.getup import GetUp
 from controllers.observation import Action, Observation
 from controllers.walk import STOP, OmniWalk, WalkCommand
@@ -104,6 +105,21 @@ class Brain:
 
     def step(self, obs: Observation) -> Action:
         """Think once; the action's `ctrl` holds `motion_frames` rows of 15 joint targets."""
+        action = self.think(obs)
+        if action.motion is not None:
+            self.finish(action, walk_lib.joint_targets([action.motion])[0])
+        return action
+
+    def finish(self, action: Action, ctrl: np.ndarray) -> None:
+        """Give a `think` action its joint targets (computed from `action.motion`, maybe with a team's)."""
+        action.ctrl = ctrl
+        action.motion = None
+        self._ctrl = ctrl[-1]
+
+    def think(self, obs: Observation) -> Action:
+        """`step` without the leg geometry: when the robot walks, the action carries the walk's
+        plan in `motion` and no `ctrl` yet; `walk.joint_targets` of several brains' plans,
+        then `finish`, complete it. The match does this for all robots at once."""
         t = obs.t
         belief = self._perceive(obs)
         ball = tuple(belief.position) if belief is not None and belief.known else None
@@ -132,10 +148,9 @@ class Brain:
         team_ball = ball if ball is not None else (shared.position if shared is not None else None)
         command, target = self._act(obs, team_ball)
         head = self._head(obs, ball if ball is not None else team_ball)
-        frames = self.walk.step_frames(command, self.motion_frames, head=head, roll=obs.trunk_roll,
-                                       pitch=obs.trunk_pitch, yaw_rate=obs.yaw_rate)
-        self._ctrl = frames[-1]
-        return Action(ctrl=frames, message=message, role=self.role, target=target, ball=ball)
+        plan = self.walk.plan_frames(command, self.motion_frames, head=head, roll=obs.trunk_roll,
+                                     pitch=obs.trunk_pitch, yaw_rate=obs.yaw_rate)
+        return Action(ctrl=None, message=message, role=self.role, target=target, ball=ball, motion=plan)
 
     def _get_up(self, obs: Observation) -> np.ndarray | None:
         """The get-up sequence's motion frames while the robot is down, else None.

@@ -98,11 +98,14 @@ class Action:
       target: the pose its role asks for (team frame), or None.
       ball: its current ball estimate (team frame) or None when lost.
       fallen: it knows it is down (trunk tilted past 60°).
+      motion: from `Brain.think` only: the walk's plan (`controllers.walk.MotionPlan`)
+        whose joint targets are still to be computed (then `ctrl` is None).
     """
 
-    ctrl: np.ndarray
+    ctrl: np.ndarray | None
     message: object = None
     role: object = None
     target: tuple[float, float, float] | None = None
     ball: tuple[float, float] | None = None
     fallen: bool = False
+    motion: object = None

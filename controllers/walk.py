@@ -126,6 +126,82 @@ class Balance:
     max_yaw_error: float = 0.3
 
 
+@dataclasses.dataclass(frozen=True)
+class MotionPlan:
+    """One walk's next motion frames, decided but not yet turned into joint angles.
+
+    `OmniWalk.plan_frames` makes it (the walk's state advances then);
+    `joint_targets` turns any number of plans into joint targets in one
+    vectorised pass — a whole team's legs at once.
+
+    Attributes:
+        walk: the walk it belongs to (its gait shape and balance gains).
+        phases: the gait phase at each frame, shape (F,).
+        drives: the body velocity each frame is driven with, (F, 3).
+        lifts: the swing-height scale of each frame, (F,).
+        roll, pitch: the IMU reading it was planned with, radians.
+        head: the three head targets, radians (already clipped).
+    """
+
+    walk: "OmniWalk"
+    phases: np.ndarray
+    drives: np.ndarray
+    lifts: np.ndarray
+    roll: float
+    pitch: float
+    head: np.ndarray
+
+
+def joint_targets(plans: list[MotionPlan]) -> list[np.ndarray]:
+    """Joint targets, (F, 15) each, for several plans, computed together where they share a gait.
+
+    Batching changes nothing in the numbers: every operation is elementwise,
+    so a robot's targets are the same whether it is solved alone or with its team.
+    """
+    out: list[np.ndarray | None] = [None] * len(plans)
+    groups: dict[tuple, list[int]] = {}
+    for k, plan in enumerate(plans):
+        key = (plan.walk.params, plan.walk.balance, len(plan.phases))
+        groups.setdefault(key, []).append(k)
+    for (params, balance, _), members in groups.items():
+        group = [plans[k] for k in members]
+        phases = np.array([p.phases for p in group])  # (R, F)
+        drives = np.array([p.drives for p in group])  # (R, F, 3)
+        lifts = np.array([p.lifts for p in group])
+        roll = np.array([p.roll for p in group])
+        pitch = np.array([p.pitch for p in group])
+        r, f = phases.shape
+        steps = gait.step_vectors_batch(drives.reshape(r * f, 3), params).reshape(r, f, 4, 2)
+        feet = _paw_targets(params, balance, phases, steps, lifts, roll[:, None], pitch[:, None])
+        ik = lk.inverse(feet)
+        angles = lk.leg_angles_to_ctrl(ik.q)  # (R, F, 12)
+        for i, (k, plan) in enumerate(zip(members, group)):
+            targets = np.empty((f, 15))
+            targets[:, :12] = angles[i]
+            targets[:, 12:] = plan.head
+            out[k] = targets
+            plan.walk.last_feet = feet[i, -1]
+            plan.walk._last_ik = lk.IKResult(q=ik.q[i], target=feet[i])
+    return out
+
+
+def _paw_targets(params: gait.TrotParams, balance: "Balance", phase: np.ndarray, steps: np.ndarray,
+                 lift: np.ndarray, roll: np.ndarray, pitch: np.ndarray) -> np.ndarray:
+    """Trunk-frame paw targets (..., 4, 3) for gait phases (...), strokes (..., 4, 2) and lifts (...).
+
+    `roll` and `pitch` broadcast against `phase` (one IMU reading per robot).
+    """
+    phases = gait.leg_phases(phase[..., None])
+    level = gait.foot_locus(phases, steps, params, lift=lift[..., None])
+    if balance.roll_gain or balance.pitch_gain:
+        pitch_error = np.asarray(pitch)[..., None] - params.body_pitch
+        # A paw on the low side is pushed down (its leg extended) to lift that side back up.
+        dz = (-balance.roll_gain * np.asarray(roll)[..., None] * np.sign(level[..., 1])
+              + balance.pitch_gain * pitch_error * np.sign(level[..., 0]))
+        level[..., 2] -= np.clip(dz, -balance.max_offset, balance.max_offset)
+    return gait.level_to_trunk(level, params.body_pitch)
+
+
 class OmniWalk:
     """Omnidirectional trot driven by a `WalkCommand`, returning position-actuator targets.
 
@@ -208,12 +284,18 @@ class OmniWalk:
 
         This is how the brain drives the servos: it decides once and hands over
         a short buffer of motion frames (OPEN-R's effector commands carry
-        several 8 ms frames), computed here in one vectorised pass. The result
+        several 8 ms frames), computed in one vectorised pass. The result
         equals `frames` calls of `step` with the same arguments.
 
         Returns:
             Joint targets, shape (frames, 15), radians, actuator order, one row per tick.
         """
+        return joint_targets([self.plan_frames(command, frames, head, roll, pitch, yaw_rate)])[0]
+
+    def plan_frames(self, command: WalkCommand = STOP, frames: int = 1, head: np.ndarray | None = None,
+                    roll: float = 0.0, pitch: float = 0.0, yaw_rate: float | None = None) -> MotionPlan:
+        """`step_frames` without the geometry: advance the walk's state and return the plan
+        (`joint_targets` turns it, with other robots' plans, into joint angles)."""
         lim, dt = self.limits, self.control_dt
         target = self._feasible(lim.clamp(command)).tolist()
         max_dv = (lim.accel_linear * dt, lim.accel_linear * dt, lim.accel_turn * dt)
@@ -250,16 +332,8 @@ class OmniWalk:
             drives.append(drive)
             lifts.append(1.0 if self.walking else 0.0)
         self.velocity = np.array(vel)
-        steps = gait.step_vectors_batch(np.array(drives), self.params)
-        feet = self._feet_at(np.array(phases), steps, np.array(lifts), roll, pitch)
-        self.last_feet = feet[-1]
-        ik = lk.inverse(feet)
-        self._last_ik = ik
         head = DEFAULT_HEAD if head is None else np.clip(np.asarray(head, dtype=float), HEAD_LOWER, HEAD_UPPER)
-        out = np.empty((frames, 15))
-        out[:, :12] = lk.leg_angles_to_ctrl(ik.q)
-        out[:, 12:] = head
-        return out
+        return MotionPlan(self, np.array(phases), np.array(drives), np.array(lifts), roll, pitch, head)
 
     def stand_targets(self, head: np.ndarray | None = None) -> np.ndarray:
         """The 15 joint targets of the neutral standing pose (no state change)."""
@@ -281,18 +355,5 @@ class OmniWalk:
 
     def _feet(self, steps: np.ndarray, lift: float, roll: float, pitch: float) -> np.ndarray:
         """Trunk-frame paw targets (4, 3) for the current phase and strokes."""
-        return self._feet_at(np.array([self.phase]), steps[None], np.array([lift]), roll, pitch)[0]
-
-    def _feet_at(self, phase: np.ndarray, steps: np.ndarray, lift: np.ndarray, roll: float,
-                 pitch: float) -> np.ndarray:
-        """Trunk-frame paw targets, shape (F, 4, 3), for F gait phases, strokes (F, 4, 2) and lifts (F,)."""
-        phases = gait.leg_phases(phase[:, None])
-        level = gait.foot_locus(phases, steps, self.params, lift=lift[:, None])
-        b = self.balance
-        if b.roll_gain or b.pitch_gain:
-            pitch_error = pitch - self.params.body_pitch
-            # A paw on the low side is pushed down (its leg extended) to lift that side back up.
-            dz = (-b.roll_gain * roll * np.sign(level[..., 1])
-                  + b.pitch_gain * pitch_error * np.sign(level[..., 0]))
-            level[..., 2] -= np.clip(dz, -b.max_offset, b.max_offset)
-        return gait.level_to_trunk(level, self.params.body_pitch)
+        return _paw_targets(self.params, self.balance, np.array([self.phase]), steps[None], np.array([lift]),
+                            np.array(roll), np.array(pitch))[0]

@@ -30,6 +30,7 @@ import numpy as np
 from arena import composer
 from arena.dimensions import BALL_RADIUS, DEFAULT_FIELD, world_to_team
 from controllers import brain as brain_lib
+from controllers import walk as walk_lib
 from controllers.observation import Observation
 from coordination.radio import Radio
 from perception.ball_estimate import EstimateConfig
@@ -182,6 +183,7 @@ class Match:
         frames = self._frames
         frames[:] = data.ctrl  # Robots without a brain (killed) keep their last targets.
         radio_s = brain_s = 0.0
+        walking: list[int] = []  # Robots whose joint targets are computed together below.
         for i, (r, brain) in enumerate(zip(self.robots, self.brains)):
             if i in self.dead:
                 continue
@@ -190,19 +192,30 @@ class Match:
             obs.messages = self.radio.receive(r.slot.team, r.slot.player, t)
             tb = perf_counter()
             obs.penalised = self.referee.is_penalised(i, t)
-            action = brain.step(obs)
+            action = brain.think(obs)
             tc = perf_counter()
             self.actions[i] = action
             if obs.frame is not None:
                 self._score_detection(i, brain)
                 if self.sensors.dump is not None:
                     self.sensors.dump.maybe_write(i, obs.frame.t, obs.frame.image, brain.last_detection)
-            frames[:, r.ctrl] = action.ctrl
+            if action.motion is not None:
+                walking.append(i)
+            else:
+                frames[:, r.ctrl] = action.ctrl
             if action.message is not None and not obs.penalised:
                 self.radio.send(action.message, t)
             td = perf_counter()
             radio_s += (tb - ta) + (td - tc)
             brain_s += tc - tb
+        if walking:
+            # Every walking robot's legs in one vectorised pass: the same numbers as one by one.
+            ta = perf_counter()
+            targets = walk_lib.joint_targets([self.actions[i].motion for i in walking])
+            for i, ctrl in zip(walking, targets):
+                self.brains[i].finish(self.actions[i], ctrl)
+                frames[:, self.robots[i].ctrl] = ctrl
+            brain_s += perf_counter() - ta
         detect = sum(b.detect_seconds for b in self.brains)
         for b in self.brains:
             b.detect_seconds = 0.0

@@ -125,3 +125,20 @@ def test_step_frames_equals_that_many_steps():
         assert got.shape == (4, c.NUM_ACTUATORS)
         np.testing.assert_array_equal(got, expected)
     assert many.phase == one.phase and many.walking == one.walking
+
+
+def test_a_team_solved_together_gets_the_same_targets_as_one_by_one():
+    from controllers.walk import joint_targets
+
+    alone = [OmniWalk() for _ in range(3)]
+    team = [OmniWalk() for _ in range(3)]
+    commands = [WalkCommand(0.5, 0.0, 0.3), WalkCommand(0.0, 0.2, -1.0), STOP]
+    for k in range(12):
+        expected = [w.step_frames(commands[(i + k) % 3], 4, roll=0.02 * i, yaw_rate=0.1)
+                    for i, w in enumerate(alone)]
+        plans = [w.plan_frames(commands[(i + k) % 3], 4, roll=0.02 * i, yaw_rate=0.1) for i, w in enumerate(team)]
+        for got, want in zip(joint_targets(plans), expected):
+            np.testing.assert_array_equal(got, want)
+    for a, b in zip(alone, team):
+        np.testing.assert_array_equal(a.last_feet, b.last_feet)
+        np.testing.assert_array_equal(a.last_reachable, b.last_reachable)
