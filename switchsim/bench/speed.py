@@ -31,6 +31,8 @@ import sys
 import time
 from typing import Any
 
+from switchsim import arg_types
+
 STAGES = ("physics", "rendering", "detection", "brains", "radio", "referee", "logging")
 
 # name -> (setup, team_size, opponents, perception); perception None: not a match row.
@@ -53,59 +55,19 @@ class MissingDependency(RuntimeError):
 
 # --- Options --------------------------------------------------------------------------------------
 
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a positive, finite number")
-    return value
-
-
-def _non_negative_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"{text!r} must be zero or a positive, finite number")
-    return value
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} must be at least 1")
-    return value
-
-
-def _non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} must be zero or positive")
-    return value
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--seconds", type=_positive_float, default=20.0,
+    parser.add_argument("--seconds", type=arg_types.positive_float, default=20.0,
                         help="game seconds timed per match row, after the warm-up (default 20)")
-    parser.add_argument("--warmup", type=_non_negative_float, default=1.0,
+    parser.add_argument("--warmup", type=arg_types.non_negative_float, default=1.0,
                         help="game seconds played before timing each match row (default 1)")
-    parser.add_argument("--physics-seconds", type=_positive_float, default=10.0,
+    parser.add_argument("--physics-seconds", type=arg_types.positive_float, default=10.0,
                         help="game seconds of raw physics per physics row (default 10)")
-    parser.add_argument("--dm-steps", type=_positive_int, default=1000,
+    parser.add_argument("--dm-steps", type=arg_types.positive_int, default=1000,
                         help="env.step calls timed in the dm_control row (default 1000)")
     parser.add_argument("--rows", nargs="+", choices=ROWS, default=list(ROWS), metavar="ROW",
                         help="rows to run, from: " + " ".join(ROWS) + " (default all). Ratios whose "
                              "reference row (physics-4/physics-8, dm) was not run print n/a")
-    parser.add_argument("--seed", type=_non_negative_int, default=0,
+    parser.add_argument("--seed", type=arg_types.non_negative_int, default=0,
                         help="seed of the matches and of the dm_control row (default 0)")
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 import importlib
 
-from switchsim import config as cfg
+from switchsim import arg_types, config as cfg
 
 EXPERIMENTS = {
     "table1": ("the paper's Table 1: goals of a team without opponents, by strategy",
@@ -25,53 +25,23 @@ EXPERIMENTS = {
 DEFAULT_DB = "results.sqlite"
 
 
-def positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} must be 1 or more")
-    return value
-
-
-def non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{value} must be 0 or more")
-    return value
-
-
-def positive_minutes(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number of minutes") from None
-    if not value > 0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"{text} must be a positive number of minutes")
-    return value
-
-
 def add_run_options(p: argparse.ArgumentParser, experiment: str, matches: int, minutes: float,
                     per: str = "per strategy", minutes_note: str = "") -> None:
     """Options every many-match experiment has: how many, how long, where to store, where to run."""
     g = p.add_argument_group("protocol")
-    g.add_argument("--matches", type=positive_int, default=matches, metavar="N",
+    g.add_argument("--matches", type=arg_types.positive_int, default=matches, metavar="N",
                    help=f"matches {per} (default {matches})")
-    g.add_argument("--minutes", type=positive_minutes, default=minutes, metavar="M",
+    g.add_argument("--minutes", type=arg_types.positive_float, default=minutes, metavar="M",
                    help=f"game minutes per match{minutes_note} (default {minutes:g})")
     g.add_argument("--perception", choices=cfg.PERCEPTION_LEVELS, default="camera",
                    help="camera (rendered images), oracle or global (fastest) (default camera)")
-    g.add_argument("--seed", type=non_negative_int, default=0, metavar="S",
+    g.add_argument("--seed", type=arg_types.non_negative_int, default=0, metavar="S",
                    help="base seed: match i of every strategy gets seed S+i (paired design; default 0)")
     g.add_argument("--config", metavar="FILE",
                    help="TOML configuration the protocol starts from (radio loss, REC...); "
                         "the protocol's own keys override it")
     r = p.add_argument_group("running and storing")
-    r.add_argument("--workers", type=non_negative_int, default=None, metavar="W",
+    r.add_argument("--workers", type=arg_types.non_negative_int, default=None, metavar="W",
                    help="worker processes (default: the CPU count; 0: play in this process)")
     r.add_argument("--db", default=DEFAULT_DB, metavar="FILE",
                    help=f"SQLite results database; finished matches found there are not replayed "
