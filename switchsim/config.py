@@ -88,6 +88,16 @@ class MatchConfig:
         physics runs (faster on two or more cores); a frame then reaches its
         brain one brain period after capture, stamped with its capture time.
         False renders synchronously, with no latency.
+      physics_thread: play each brain period's motion frames one period late,
+        so the physics of a period can run on a worker thread while the brains
+        think about its first instant. Each robot's frames then take effect one
+        brain period (32 ms) after the sensing they come from, as an OPEN-R
+        robot fills its next effector buffers while the current ones play.
+        Faster with `global` or `oracle` perception on two or more cores; with
+        `camera` on two cores it is slower, as the camera thread already uses
+        the second core. The numbers do not depend on the thread: the same seed
+        gives the same match. False (the default) thinks and steps in turn,
+        with no latency.
       physics_dt: physics time step, seconds.
       pose_noise_xy: standard deviation of each robot's own-position noise, metres.
       pose_noise_heading: standard deviation of its heading noise, radians.
@@ -105,6 +115,7 @@ class MatchConfig:
     rules: str = "paper"
     camera_hz: float = 30.0
     camera_thread: bool = True
+    physics_thread: bool = False
     control_hz: float = 125.0
     motion_frames: int = 4
     physics_dt: float = 0.002
@@ -134,6 +145,8 @@ class MatchConfig:
                f"match.motion_frames={self.motion_frames!r} must be an integer from 1 to 16")
         _check(isinstance(self.camera_thread, bool),
                f"match.camera_thread={self.camera_thread!r} must be true or false")
+        _check(isinstance(self.physics_thread, bool),
+               f"match.physics_thread={self.physics_thread!r} must be true or false")
         _positive("match.camera_hz", self.camera_hz)
         _check(self.camera_hz <= self.control_hz,
                f"match.camera_hz={self.camera_hz!r} exceeds match.control_hz={self.control_hz!r}")

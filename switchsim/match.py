@@ -26,6 +26,7 @@ from typing import Any, Callable
 
 import mujoco
 import numpy as np
+from mujoco import rollout as mujoco_rollout
 
 from arena import composer
 from arena.dimensions import BALL_RADIUS, DEFAULT_FIELD, world_to_team
@@ -36,10 +37,13 @@ from coordination.radio import Radio
 from perception.ball_estimate import EstimateConfig
 from coordination.roles import Role
 from switchsim import outputs, referee as referee_lib, sensing, stats as stats_lib
+from switchsim.physics_thread import PhysicsThread
 from switchsim.config import Config
 
+_FULL_PHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 FALL_TILT = math.radians(60.0)  # A trunk tilted past this is fallen (issue: falls).
-STAGES = ("physics", "rendering", "detection", "brains", "radio", "sensing", "referee", "logging")
+STAGES = ("physics", "rendering", "detection", "brains", "radio", "sensing", "referee", "logging",
+          "physics_wait")
 
 
 class SimulationError(RuntimeError):
@@ -120,9 +124,23 @@ class Match:
         self.actions: list = [None] * len(self.robots)
         self.timings = dict.fromkeys(STAGES, 0.0)  # Wall seconds per stage (module docstring).
         self._frames = np.zeros((mc.motion_frames, self.model.nu))  # Servo targets, one row per tick.
+        # One brain period of physics per `rollout` call (`_play_period`); buffers reused every period.
+        period_steps = mc.motion_frames * mc.control_every
+        n_state = mujoco.mj_stateSize(self.model, _FULL_PHYSICS)
+        self._rollout = mujoco_rollout.Rollout(nthread=0)  # Steps on the calling thread.
+        self._state0 = np.empty((1, n_state))
+        self._warmstart0 = np.empty((1, self.model.nv))
+        self._control = np.empty((1, period_steps, self.model.nu))
+        self._states = np.empty((1, period_steps, n_state))
+        self._period_seconds = 0.0
+        self._trace_data, self._trace_qpos = mujoco.MjData(self.model), mujoco.MjData(self.model)
+        self._pipelined = mc.physics_thread
+        self._physics_worker = PhysicsThread() if mc.physics_thread else None  # None: steps inline.
+        self._next_frames = np.zeros_like(self._frames)  # With the physics thread: decided now, played next.
         self._next_trace = 0.0
         self._tick = 0
         self.kickoff()
+        self._frames[:] = self.data.ctrl  # The first period plays the kick-off posture.
 
     # --- Referee's teleports (the only ones, besides a scenario's hold) ------------------------
 
@@ -135,6 +153,7 @@ class Match:
         """Referee: stand robot i at (x, y, heading) (world frame) in its home posture, at rest."""
         self.world.place_robot(self.data, self.robots[i].slot, (x, y, heading))
         self.brains[i].reset()
+        self._stand_still(i)
 
     def off_field_position(self, i: int) -> tuple[float, float, float]:
         """Where penalised robot i waits, out of play."""
@@ -145,6 +164,14 @@ class Match:
         self.dead.add(i)
         self.data.ctrl[self.robots[i].ctrl] = self.world.home.ctrl
         self.actions[i] = None
+        self._stand_still(i)
+
+    def _stand_still(self, i: int) -> None:
+        """With the physics thread, the frames about to be played were decided before robot i was
+        placed or killed: replace its rows with the standing pose. (Stepping in turn, the next
+        period's frames are decided after the placement anyway.)"""
+        if self._pipelined:
+            self._frames[:, self.robots[i].ctrl] = self.world.home.ctrl
 
     def kickoff(self) -> None:
         """Referee: every robot to its kick-off pose and the ball to the centre spot."""
@@ -169,19 +196,67 @@ class Match:
         return mc.motion_frames * mc.control_every * self.model.opt.timestep
 
     def tick(self) -> None:
-        """One brain period: sense, think, act for every robot; referee; then physics through
-        the `motion_frames` control ticks, a new row of servo targets each."""
-        data, mc, timings = self.data, self.config.match, self.timings
+        """One brain period: referee, sense, think and act for every robot, then physics through the
+        `motion_frames` control ticks, a new row of servo targets each.
+
+        With `match.physics_thread` the physics of this period runs on a worker thread while the
+        brains think about its first instant; what they decide is played in the next period.
+        """
+        if self._pipelined:
+            self._tick_pipelined()
+        else:
+            self._tick_in_turn()
+
+    def _tick_in_turn(self) -> None:
+        """Sense, think, referee, then step: the brains' frames are played in the period they were made for."""
+        data = self.data
         t = data.time
+        percepts = self._sense(t)
+        frames = self._frames
+        frames[:] = data.ctrl  # Robots without a brain (killed) keep their last targets.
+        self._think(percepts, t, frames, self.actions)
+        self._referee_and_stats(t)
+        self._play_period(frames, self.actions, concurrently=None)
+        self._check_stable()
+        self._tick += 1
+
+    def _tick_pipelined(self) -> None:
+        """Referee and sense at t, start stepping the frames decided one period ago, think meanwhile.
+
+        Nothing on this thread touches `self.data` while the worker steps it: the percepts are
+        copies, and the brains, the radio and the stats read only those. Whether the worker runs
+        beside the brains or not, the numbers are the same: it only plays frames already decided.
+        """
+        data = self.data
+        t = data.time
+        self._referee_and_stats(t)
+        percepts = self._sense(t)
+        playing, actions = self._frames, self.actions
+        # What the brains decide now is played in the next period. Robots without a brain keep the
+        # targets they end this period with.
+        upcoming, upcoming_actions = self._next_frames, list(actions)
+        upcoming[:] = playing[-1]
+        self._play_period(playing, actions,
+                          concurrently=lambda: self._think(percepts, t, upcoming, upcoming_actions))
+        self._frames, self._next_frames = upcoming, playing
+        self.actions = upcoming_actions
+        self._check_stable()
+        self._tick += 1
+
+    def _sense(self, t: float) -> list[Observation]:
+        timings = self.timings
         t0 = perf_counter()
-        percepts = self.sensors.sense(data, t, self.brains)
-        t1 = perf_counter()
+        percepts = self.sensors.sense(self.data, t, self.brains)
         render = self.sensors.render_seconds
         self.sensors.render_seconds = 0.0
         timings["rendering"] += render
-        timings["sensing"] += t1 - t0 - render
-        frames = self._frames
-        frames[:] = data.ctrl  # Robots without a brain (killed) keep their last targets.
+        timings["sensing"] += perf_counter() - t0 - render
+        return percepts
+
+    def _think(self, percepts: list[Observation], t: float, frames: np.ndarray, actions: list) -> None:
+        """Every live brain thinks about its percept; its action goes to `actions`, its servo
+        targets to `frames` (one row per motion frame)."""
+        timings = self.timings
         radio_s = brain_s = 0.0
         walking: list[int] = []  # Robots whose joint targets are computed together below.
         for i, (r, brain) in enumerate(zip(self.robots, self.brains)):
@@ -194,7 +269,7 @@ class Match:
             obs.penalised = self.referee.is_penalised(i, t)
             action = brain.think(obs)
             tc = perf_counter()
-            self.actions[i] = action
+            actions[i] = action
             if obs.frame is not None:
                 self._score_detection(i, brain)
                 if self.sensors.dump is not None:
@@ -211,9 +286,9 @@ class Match:
         if walking:
             # Every walking robot's legs in one vectorised pass: the same numbers as one by one.
             ta = perf_counter()
-            targets = walk_lib.joint_targets([self.actions[i].motion for i in walking])
+            targets = walk_lib.joint_targets([actions[i].motion for i in walking])
             for i, ctrl in zip(walking, targets):
-                self.brains[i].finish(self.actions[i], ctrl)
+                self.brains[i].finish(actions[i], ctrl)
                 frames[:, self.robots[i].ctrl] = ctrl
             brain_s += perf_counter() - ta
         detect = sum(b.detect_seconds for b in self.brains)
@@ -222,34 +297,115 @@ class Match:
         timings["radio"] += radio_s
         timings["detection"] += detect
         timings["brains"] += brain_s - detect
+
+    def _referee_and_stats(self, t: float) -> None:
+        timings = self.timings
         t2 = perf_counter()
         self._referee(t)
         t3 = perf_counter()
-        self.stats.on_tick(data, t, self.actions, self.sensors.last_fallen)
-        t4 = perf_counter()
+        self.stats.on_tick(self.data, t, self.actions, self.sensors.last_fallen)
         timings["referee"] += t3 - t2
-        timings["logging"] += t4 - t3
+        timings["logging"] += perf_counter() - t3
+
+    def _play_period(self, frames: np.ndarray, actions: list, concurrently: Callable[[], None] | None) -> None:
+        """Physics through one row of servo targets per control tick, and the trace records that
+        fall due; `actions` are those being played (the trace shows their roles and targets).
+        `concurrently`, if given, runs meanwhile on this thread (with `match.physics_thread`, the
+        physics is on the worker thread then).
+
+        The whole period goes to MuJoCo as one `rollout` call: the same numbers as `mj_step` row
+        by row (a test checks it, bit for bit), with the GIL released throughout. Trace records
+        within the period are then read from the states it returns.
+        """
+        data, model, mc, timings = self.data, self.model, self.config.match, self.timings
+        steps = mc.control_every
+        ta = perf_counter()
+        if self.held:  # A scenario's hold acts between steps, in Python: step by step, on this thread.
+            if concurrently is not None:
+                concurrently()
+            physics_s, logging_s = self._play_held(frames, actions)
+            timings["physics"] += physics_s
+            timings["logging"] += logging_s
+            return
+        due = self._trace_rows(len(frames), steps)
+        if due and due[0] == 0:  # A record at the period's first instant: the data is that state.
+            self._record(data.time, actions, data, data)
+            due = due[1:]
+        mujoco.mj_getState(model, data, self._state0[0], _FULL_PHYSICS)
+        self._warmstart0[0] = data.qacc_warmstart
+        self._control[0] = np.repeat(frames, steps, axis=0)
+        tb = perf_counter()
+        if concurrently is None or self._physics_worker is None:
+            self._rollout_period()
+            tc = perf_counter()
+            if concurrently is not None:
+                concurrently()
+            physics_s = tc - tb
+        else:
+            self._physics_worker.start(self._rollout_period)
+            concurrently()
+            tc = perf_counter()
+            self._physics_worker.join()
+            timings["physics_wait"] += perf_counter() - tc
+            physics_s = self._period_seconds
+        td = perf_counter()
+        for j in due:
+            self._record_from_states(j * steps, actions)
+        timings["physics"] += physics_s
+        timings["logging"] += (tb - ta) + (perf_counter() - td)
+
+    def _trace_rows(self, rows: int, steps: int) -> list[int]:
+        """The rows at whose start a trace record falls due (advancing the trace clock)."""
+        mc, dt = self.config.match, self.model.opt.timestep
+        t, due = self.data.time, []  # Each row's start time, summed step by step as MuJoCo sums it.
+        for j in range(rows):
+            if t >= self._next_trace - 1e-9:
+                due.append(j)
+                self._next_trace += 1.0 / mc.trace_hz
+            for _ in range(steps):
+                t += dt
+        return due
+
+    def _rollout_period(self) -> None:
+        """The prepared period in one C call. rollout clears the warning counters first and stops
+        at the first new warning, which stays set for `_check_stable`."""
+        t0 = perf_counter()
+        self._rollout.rollout([self.model], [self.data], self._state0, self._control,
+                              control_spec=mujoco.mjtState.mjSTATE_CTRL, skip_checks=True,
+                              nstep=self._control.shape[1], initial_warmstart=self._warmstart0,
+                              state=self._states)
+        self._period_seconds = perf_counter() - t0
+
+    def _record_from_states(self, step: int, actions: list) -> None:
+        """A trace record at the instant `step` physics steps into the period, from its states.
+
+        As when recording from the live data: qpos at that instant, and the poses from the
+        kinematics of the step before (mj_step leaves the positions of its start in `xpos`)."""
+        model, scratch = self.model, self._trace_data
+        before = self._state0[0] if step < 2 else self._states[0, step - 2]
+        mujoco.mj_setState(model, scratch, before, _FULL_PHYSICS)
+        mujoco.mj_kinematics(model, scratch)
+        qpos = self._trace_qpos
+        mujoco.mj_setState(model, qpos, self._states[0, step - 1], _FULL_PHYSICS)
+        self._record(qpos.time, actions, qpos, scratch)
+
+    def _play_held(self, frames: np.ndarray, actions: list) -> tuple[float, float]:
+        """Step by step, with the scenario's hold after every step. Returns (physics, logging) seconds."""
+        data, model, mc = self.data, self.model, self.config.match
         physics_s = logging_s = 0.0
-        model, held, steps = self.model, self.held, mc.control_every
         for row in frames:
             ta = perf_counter()
             if data.time >= self._next_trace - 1e-9:
-                self._record(data.time)
+                self._record(data.time, actions, data, data)
                 self._next_trace += 1.0 / mc.trace_hz
             tb = perf_counter()
             data.ctrl[:] = row
-            if held:
-                for _ in range(steps):
-                    mujoco.mj_step(model, data)
-                    self._hold()
-            else:
-                mujoco.mj_step(model, data, steps)
+            for _ in range(mc.control_every):
+                mujoco.mj_step(model, data)
+                self._hold()
             logging_s += tb - ta
             physics_s += perf_counter() - tb
-        self._check_stable()
-        timings["physics"] += physics_s
-        timings["logging"] += logging_s
-        self._tick += 1
+        return physics_s, logging_s
 
     def _hold(self) -> None:
         """Scenario "hold" (the paper's robots held in boxes): the trunk stays put, the legs move."""
@@ -303,14 +459,15 @@ class Match:
                 heading = self.sensors.true_pose(data, i)[2]
                 self.place_robot(i, float(x), float(y), heading)
 
-    def _record(self, t: float) -> None:
-        data = self.data
+    def _record(self, t: float, actions: list, state: mujoco.MjData, kinematics: mujoco.MjData) -> None:
+        """A trace record at time t: qpos from `state`, the true poses from `kinematics`."""
+        qpos = state.qpos
         self.trace.t.append(t)
-        self.trace.qpos.append(data.qpos.copy())
-        self.trace.ball.append(data.qpos[self.world.ball_qpos:self.world.ball_qpos + 3].copy())
-        self.trace.poses.append([self.sensors.true_pose(data, i) for i in range(len(self.robots))])
+        self.trace.qpos.append(qpos.copy())
+        self.trace.ball.append(qpos[self.world.ball_qpos:self.world.ball_qpos + 3].copy())
+        self.trace.poses.append([self.sensors.true_pose(kinematics, i) for i in range(len(self.robots))])
         roles, targets, balls = [], [], []
-        for r, a in zip(self.robots, self.actions):
+        for r, a in zip(self.robots, actions):
             roles.append(int(a.role) if a is not None and a.role is not None else 0)
             tgt = a.target if a is not None and a.target is not None else (math.nan,) * 3
             targets.append(world_to_team(r.slot.team, *tgt) if a is not None and a.target is not None else tgt)
@@ -355,8 +512,11 @@ class Match:
             bar.close()
 
     def close(self) -> None:
-        """Free the head cameras (their GL context and thread); the match can no longer be played."""
+        """Free the head cameras (their GL context and thread) and the physics thread; the match can
+        no longer be played."""
         self.sensors.close()
+        if self._physics_worker is not None:
+            self._physics_worker.close()
 
     def summary(self) -> dict[str, Any]:
         """The figures of the match so far (the `summary.json` body, without run metadata)."""

@@ -19,7 +19,10 @@ then `Match.play(--seconds)` is timed. The second table splits each match
 row's wall time by stage from `Match.timings` (accumulated wall seconds per
 stage, zeroed after the warm-up): physics, rendering, detection, brains,
 radio, referee, logging, then any further stage the Match reports (such as
-sensing); "other" is the wall time minus the sum of them all.
+sensing); "other" is the wall time minus the sum of them all. With
+`match.physics_thread` (the default) the physics runs on a worker thread
+beside the main thread's stages: its column is the worker's busy time, the
+main thread's wait for it is `physics_wait`, and "other" leaves physics out.
 It prints figures only; nothing is asserted about speed.
 """
 
@@ -134,7 +137,8 @@ def measure_match(config, seconds: float, warmup_s: float = 1.0) -> dict[str, An
         else:
             match.sensors.close()  # Frees the head cameras' GL contexts before the next row.
     return {"rtf": game / wall if wall > 0 else math.inf, "wall_s": wall, "game_s": game,
-            "build_s": build, "robots": robots, "timings": timings}
+            "build_s": build, "robots": robots, "timings": timings,
+            "physics_thread": bool(getattr(config.match, "physics_thread", False))}
 
 
 def measure_physics(robots: int, seconds: float) -> dict[str, Any]:
@@ -279,7 +283,10 @@ def run(args: argparse.Namespace) -> int:
                 cells = [f"{'n/a':>9}" for _ in stages] + [f"{'n/a':>7}"]
             else:
                 cells = [f"{100 * timings[s] / wall:>8.1f}%" if s in timings else f"{'n/a':>9}" for s in stages]
-                other = wall - sum(timings.values())
+                # With the physics thread, `physics` is the worker's busy time, overlapping the main
+                # thread's stages (its wait for the worker is `physics_wait`): not part of "other".
+                main = {k: v for k, v in timings.items() if not (r.get("physics_thread") and k == "physics")}
+                other = wall - sum(main.values())
                 cells.append(f"{100 * other / wall:>6.1f}%")
             print(f"{name:<14} {wall:>8.2f} " + " ".join(cells))
 

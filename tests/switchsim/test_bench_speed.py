@@ -81,6 +81,22 @@ def test_stage_breakdown_from_match_timings(monkeypatch, capsys):
     assert _row(out, "paper-oracle").split()[-2:] == ["n/a", "n/a"]  # No physics-4 or dm row run.
 
 
+def test_physics_thread_stage_is_left_out_of_other(monkeypatch, capsys):
+    """With the physics thread, physics overlaps the main thread's stages: "other" is the main thread's rest."""
+    def fake(config, seconds, warmup_s=1.0):
+        return {"rtf": 2.0, "wall_s": 1.0, "game_s": 2.0, "build_s": 0.1, "robots": 4, "physics_thread": True,
+                "timings": {"physics": 0.9, "rendering": 0.0, "detection": 0.0, "brains": 0.5,
+                            "radio": 0.05, "referee": 0.05, "logging": 0.05, "physics_wait": 0.3}}
+
+    monkeypatch.setattr(speed, "measure_match", fake)
+    assert cli.main(["bench", "speed", "--rows", "paper-global"]) == 0
+    out = capsys.readouterr().out
+    table = out.split("wall time by stage", 1)[1].splitlines()
+    assert table[1].split()[-2:] == ["physics_wait", "other"]
+    line = [x for x in table if x.startswith("paper-global")][0]
+    assert line.split()[1:] == ["1.00", "90.0%", "0.0%", "0.0%", "50.0%", "5.0%", "5.0%", "5.0%", "30.0%", "5.0%"]
+
+
 def test_measure_match_zeroes_timings_after_warmup(monkeypatch):
     """The warm-up's stage times do not count; a Match without `timings` gives None."""
     from switchsim import config as cfg, match as match_lib
@@ -101,8 +117,9 @@ def test_measure_match_zeroes_timings_after_warmup(monkeypatch):
     r = speed.measure_match(config, 0.1, warmup_s=0.2)
     assert r["robots"] == 1 and r["game_s"] == pytest.approx(0.1, abs=0.02)
     assert r["timings"]["marker"] == pytest.approx(0.1)  # Not 0.3: the warm-up was zeroed.
-    real = sum(v for k, v in r["timings"].items() if k != "marker")
-    assert 0 <= real <= r["wall_s"]  # The Match's own stages, if any, cover the timed part only.
+    # The main thread's stages cover the timed part only (the physics worker's overlaps them).
+    real = sum(v for k, v in r["timings"].items() if k != "marker" and not (k == "physics" and r["physics_thread"]))
+    assert 0 <= real <= r["wall_s"]
     assert r["rtf"] > 0 and r["wall_s"] > 0
 
 
