@@ -5,6 +5,8 @@ Rows, side by side in one run (choose some with `--rows`):
 - `paper-camera`, `paper-oracle`, `paper-global`: the paper's setup, one team
   of 4 and no opponents, at each perception level;
 - `4v4-camera`, `4v4-global`: 4 against 4 (red plays `switch`);
+- `paper-global-pt`, `4v4-global-pt`: the same with `match.physics_thread`
+  (the physics on a worker thread, frames played one brain period late);
 - `physics-4`, `physics-8`: raw `mujoco.mj_step` on our own composed 4- and
   8-robot worlds, controls held (`switchsim.bench.physics.measure`): the
   ceiling every match runs under;
@@ -15,7 +17,9 @@ Rows, side by side in one run (choose some with `--rows`):
   `pip install -e '.[bench]'`; without it the row is skipped with that hint.
 
 Each match row is built, warmed up for `--warmup` game seconds (not timed),
-then `Match.play(--seconds)` is timed. The second table splits each match
+then `Match.play(--seconds)` is timed. With `--repeat N` every row runs N
+times, the rows taking turns (so a slow spell of a shared machine falls on
+all of them), and each row shows its median run, with the range of the N. The second table splits each match
 row's wall time by stage from `Match.timings` (accumulated wall seconds per
 stage, zeroed after the warm-up): physics, rendering, detection, brains,
 radio, referee, logging, then any further stage the Match reports (such as
@@ -38,13 +42,15 @@ from switchsim import arg_types
 
 STAGES = ("physics", "rendering", "detection", "brains", "radio", "referee", "logging")
 
-# name -> (setup, team_size, opponents, perception); perception None: not a match row.
+# name -> (setup, team_size, opponents, perception, further [match] keys).
 _MATCH_ROWS = {
-    "paper-camera": ("paper: 4, no opponents", 4, "none", "camera"),
-    "paper-oracle": ("paper: 4, no opponents", 4, "none", "oracle"),
-    "paper-global": ("paper: 4, no opponents", 4, "none", "global"),
-    "4v4-camera": ("match: 4 against 4", 4, "switch", "camera"),
-    "4v4-global": ("match: 4 against 4", 4, "switch", "global"),
+    "paper-camera": ("paper: 4, no opponents", 4, "none", "camera", {}),
+    "paper-oracle": ("paper: 4, no opponents", 4, "none", "oracle", {}),
+    "paper-global": ("paper: 4, no opponents", 4, "none", "global", {}),
+    "paper-global-pt": ("paper, physics thread", 4, "none", "global", {"physics_thread": True}),
+    "4v4-camera": ("match: 4 against 4", 4, "switch", "camera", {}),
+    "4v4-global": ("match: 4 against 4", 4, "switch", "global", {}),
+    "4v4-global-pt": ("4 v 4, physics thread", 4, "switch", "global", {"physics_thread": True}),
 }
 _PHYSICS_ROWS = {"physics-4": 4, "physics-8": 8}
 DM_ROW = "dm"
@@ -70,6 +76,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rows", nargs="+", choices=ROWS, default=list(ROWS), metavar="ROW",
                         help="rows to run, from: " + " ".join(ROWS) + " (default all). Ratios whose "
                              "reference row (physics-4/physics-8, dm) was not run print n/a")
+    parser.add_argument("--repeat", type=arg_types.positive_int, default=1,
+                        help="runs of every row, the rows taking turns; each row shows its median "
+                             "and the range (default 1; 3 or more on a noisy machine)")
     parser.add_argument("--seed", type=arg_types.non_negative_int, default=0,
                         help="seed of the matches and of the dm_control row (default 0)")
 
@@ -86,6 +95,9 @@ def _validate(args: argparse.Namespace) -> None:
         problems.append(f"--warmup {w!r} must be zero or a positive, finite number")
     if not (isinstance(args.dm_steps, int) and args.dm_steps >= 1):
         problems.append(f"--dm-steps {args.dm_steps!r} must be an integer of at least 1")
+    repeat = getattr(args, "repeat", 1)
+    if not (isinstance(repeat, int) and repeat >= 1):
+        problems.append(f"--repeat {repeat!r} must be an integer of at least 1")
     if not (isinstance(args.seed, int) and args.seed >= 0):
         problems.append(f"--seed {args.seed!r} must be a non-negative integer")
     bad = [r for r in args.rows if r not in ROWS]
@@ -216,6 +228,19 @@ def _ratio(value: float | None, reference: float | None) -> str:
     return f"{value / reference:.2f}"
 
 
+def _measure(name: str, args: argparse.Namespace, Config) -> dict[str, Any]:
+    """One run of one row."""
+    if name in _MATCH_ROWS:
+        _, team, opponents, perception, further = _MATCH_ROWS[name]
+        config = Config().replace(match={
+            "team_size": team, "opponents": opponents, "perception": perception, "seed": args.seed,
+            "minutes": (args.warmup + args.seconds) / 60.0, **further})
+        return measure_match(config, args.seconds, args.warmup)
+    if name in _PHYSICS_ROWS:
+        return measure_physics(_PHYSICS_ROWS[name], args.physics_seconds)
+    return measure_dm_control(args.dm_steps, args.seed)
+
+
 def run(args: argparse.Namespace) -> int:
     _validate(args)
     from switchsim.config import Config, ConfigError
@@ -223,36 +248,42 @@ def run(args: argparse.Namespace) -> int:
     rows = [r for r in ROWS if r in set(args.rows)]  # Table order, each once.
     results: dict[str, dict[str, Any]] = {}
     notes: list[str] = []
+    skipped: set[str] = set()
     failed = False
-    for name in rows:
-        print(f"[speed] {name} ...", file=sys.stderr, flush=True)
-        try:
-            if name in _MATCH_ROWS:
-                _, team, opponents, perception = _MATCH_ROWS[name]
-                config = Config().replace(match={
-                    "team_size": team, "opponents": opponents, "perception": perception, "seed": args.seed,
-                    "minutes": (args.warmup + args.seconds) / 60.0})
-                results[name] = measure_match(config, args.seconds, args.warmup)
-            elif name in _PHYSICS_ROWS:
-                results[name] = measure_physics(_PHYSICS_ROWS[name], args.physics_seconds)
-            else:
-                results[name] = measure_dm_control(args.dm_steps, args.seed)
-        except MissingDependency as e:
-            notes.append(f"{name}: skipped: {e}")
-        except ConfigError:
-            raise
-        except Exception as e:  # An unstable match, no GL context: say so, keep the other rows.
-            failed = True
-            notes.append(f"{name}: failed: {type(e).__name__}: {e}")
+    runs: dict[str, list[dict[str, Any]]] = {name: [] for name in rows}
+    repeat = getattr(args, "repeat", 1)  # A Namespace built in Python may leave it out.
+    for k in range(repeat):
+        for name in rows:
+            if name in skipped:
+                continue
+            lap = f" (run {k + 1} of {repeat})" if repeat > 1 else ""
+            print(f"[speed] {name}{lap} ...", file=sys.stderr, flush=True)
+            try:
+                runs[name].append(_measure(name, args, Config))
+            except MissingDependency as e:
+                notes.append(f"{name}: skipped: {e}")
+                skipped.add(name)
+            except ConfigError:
+                raise
+            except Exception as e:  # An unstable match, no GL context: say so, keep the other rows.
+                failed = True
+                notes.append(f"{name}: failed: {type(e).__name__}: {e}")
+                skipped.add(name)
+    for name, measured in runs.items():
+        if measured and name not in skipped:
+            measured.sort(key=lambda r: r["rtf"])
+            results[name] = dict(measured[(len(measured) - 1) // 2])  # The median (the lower, for even N).
+            results[name]["range"] = (measured[0]["rtf"], measured[-1]["rtf"])
 
     limit = {n: results[f"physics-{n}"]["rtf"] for n in (4, 8) if f"physics-{n}" in results}
     dm = results.get(DM_ROW, {}).get("rtf")
 
-    print(f"{'row':<14} {'setup':<26} {'robots':>6} {'perception':<10} {'real-time':>10} "
-          f"{'vs physics':>10} {'vs dm 2v2':>9}")
+    spread = repeat > 1
+    print(f"{'row':<15} {'setup':<26} {'robots':>6} {'perception':<10} {'real-time':>10} "
+          f"{'vs physics':>10} {'vs dm 2v2':>9}" + (f" {'range of ' + str(repeat):>15}" if spread else ""))
     for name in rows:
         if name in _MATCH_ROWS:
-            setup, team, opponents, perception = _MATCH_ROWS[name]
+            setup, team, opponents, perception, _ = _MATCH_ROWS[name]
             robots = team * (1 if opponents == "none" else 2)
         elif name in _PHYSICS_ROWS:
             setup, perception, robots = "physics only (mj_step)", "-", _PHYSICS_ROWS[name]
@@ -260,11 +291,13 @@ def run(args: argparse.Namespace) -> int:
             setup, perception, robots = "dm_control soccer, Ant", "-", 4
         r = results.get(name)
         if r is None:  # Skipped or failed: the reason is printed below the tables.
-            print(f"{name:<14} {setup:<26} {robots:>6} {perception:<10} {'n/a':>10} {'n/a':>10} {'n/a':>9}")
+            print(f"{name:<15} {setup:<26} {robots:>6} {perception:<10} {'n/a':>10} {'n/a':>10} {'n/a':>9}"
+                  + (f" {'n/a':>15}" if spread else ""))
             continue
         vs_physics = "-" if name == DM_ROW else _ratio(r["rtf"], limit.get(r["robots"]))
-        print(f"{name:<14} {setup:<26} {r['robots']:>6} {perception:<10} {r['rtf']:>9.2f}x "
-              f"{vs_physics:>10} {_ratio(r['rtf'], dm):>9}")
+        lo, hi = r["range"]
+        print(f"{name:<15} {setup:<26} {r['robots']:>6} {perception:<10} {r['rtf']:>9.2f}x "
+              f"{vs_physics:>10} {_ratio(r['rtf'], dm):>9}" + (f" {f'{lo:.2f}-{hi:.2f}x':>15}" if spread else ""))
 
     matches = [n for n in rows if n in _MATCH_ROWS and n in results]
     if matches:
@@ -274,8 +307,8 @@ def run(args: argparse.Namespace) -> int:
             extra += [k for k in (results[n]["timings"] or {}) if k not in STAGES and k not in extra]
         stages = STAGES + tuple(extra)
         print()
-        print("wall time by stage, % of each match row's timed wall time")
-        print(f"{'row':<14} {'wall s':>8} " + " ".join(f"{s:>9}" for s in stages) + f" {'other':>7}")
+        print("wall time by stage, % of each match row's timed wall time" + (" (its median run)" if spread else ""))
+        print(f"{'row':<15} {'wall s':>8} " + " ".join(f"{s:>9}" for s in stages) + f" {'other':>7}")
         for name in matches:
             r = results[name]
             wall, timings = r["wall_s"], r["timings"]
@@ -288,7 +321,7 @@ def run(args: argparse.Namespace) -> int:
                 main = {k: v for k, v in timings.items() if not (r.get("physics_thread") and k == "physics")}
                 other = wall - sum(main.values())
                 cells.append(f"{100 * other / wall:>6.1f}%")
-            print(f"{name:<14} {wall:>8.2f} " + " ".join(cells))
+            print(f"{name:<15} {wall:>8.2f} " + " ".join(cells))
 
     if DM_ROW in results:
         d = results[DM_ROW]

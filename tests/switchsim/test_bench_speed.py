@@ -161,3 +161,30 @@ def test_registered():
     from switchsim.bench import registry
 
     assert "speed" in registry.BENCHES
+
+
+def test_repeat_takes_turns_and_shows_the_median_and_range(monkeypatch, capsys):
+    """--repeat 3: the rows alternate run by run; each shows its median run and the range."""
+    order, rtfs = [], {"physics-4": iter([10.0, 30.0, 20.0]), "physics-8": iter([5.0, 4.0, 6.0])}
+
+    def fake(robots, seconds):
+        name = f"physics-{robots}"
+        order.append(name)
+        rtf = next(rtfs[name])
+        return {"rtf": rtf, "steps_per_s": rtf * 500, "game_s": seconds, "wall_s": seconds / rtf, "robots": robots}
+
+    monkeypatch.setattr(speed, "measure_physics", fake)
+    assert cli.main(["bench", "speed", "--rows", "physics-4", "physics-8", "--repeat", "3"]) == 0
+    assert order == ["physics-4", "physics-8"] * 3
+    out = capsys.readouterr().out
+    assert "range of 3" in out
+    four, eight = _row(out, "physics-4").split(), _row(out, "physics-8").split()
+    assert "20.00x" in four and "10.00-30.00x" in four
+    assert "5.00x" in eight and "4.00-6.00x" in eight
+
+
+def test_repeat_must_be_positive(capsys):
+    with pytest.raises(SystemExit) as e:
+        cli.main(["bench", "speed", "--repeat", "0"])
+    assert e.value.code == 2
+    assert "--repeat" in capsys.readouterr().err
