@@ -53,6 +53,9 @@ FAST_NUMQUADS = 1
 # Only these scene flags cost time without helping a colour detector.
 _SLOW_FLAGS = ("mjRND_SHADOW", "mjRND_REFLECTION", "mjRND_HAZE", "mjRND_POST_PROCESSING", "mjRND_FOG")
 _TILES_PER_ROW = 4  # Cameras per row of the shared framebuffer (832 px wide at 208).
+# Geoms outside a camera's view are moved to this group, which the scene does not draw, while that
+# camera renders (`_cull`).
+_CULLED_GROUP = 5
 
 _EGL_PACKAGES = "libegl1 libegl-mesa0 libgl1-mesa-dri"
 _BACKENDS = ("egl", "osmesa", "glfw")
@@ -141,6 +144,9 @@ class HeadCameras:
         fast_visuals: set the cheap rendering settings.
         skybox: draw the model's skybox (off: the sky is black, and cheaper).
         backend: "egl", "osmesa" or "glfw"; default: MUJOCO_GL, else egl.
+        cull: leave out, for each camera, the geoms whose bounding sphere lies
+            wholly outside its view (see `_cull`): the same pixels, drawn
+            faster (each robot costs about as much to draw as the whole field).
 
     Raises:
         ValueError: an unknown camera, no cameras, or a bad size or rate.
@@ -152,7 +158,8 @@ class HeadCameras:
 
     def __init__(self, model: mujoco.MjModel, camera_names: list[str] | tuple[str, ...] | None = None,
                  width: int = ers7.CAMERA_WIDTH, height: int = ers7.CAMERA_HEIGHT, fps: float = ers7.CAMERA_FPS,
-                 fast_visuals: bool = True, skybox: bool = False, backend: str | None = None):
+                 fast_visuals: bool = True, skybox: bool = False, backend: str | None = None,
+                 cull: bool = True):
         self._context = None
         self._mjr = None
         if not (isinstance(width, int) and isinstance(height, int) and width > 0 and height > 0):
@@ -198,6 +205,8 @@ class HeadCameras:
                 self._scene.flags[getattr(mujoco.mjtRndFlag, flag)] = 0
         self._scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = int(skybox)
         self._option = mujoco.MjvOption()
+        self._option.geomgroup[_CULLED_GROUP] = 0
+        self._init_culling(cull)
         self._perturb = mujoco.MjvPerturb()
         self._camera = mujoco.MjvCamera()
         self._camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
@@ -227,8 +236,44 @@ class HeadCameras:
             raise RuntimeError("HeadCameras is closed")
         self._context.make_current()
 
+    def _init_culling(self, cull: bool) -> None:
+        """The geoms `_cull` may leave out: drawn ones with a finite bounding sphere (not planes)."""
+        m = self.model
+        drawn = np.array([self._option.geomgroup[g] for g in np.clip(m.geom_group, 0, 5)], dtype=bool)
+        candidates = drawn & (m.geom_rbound > 0) & (m.geom_type != mujoco.mjtGeom.mjGEOM_PLANE)
+        self._cullable = np.flatnonzero(candidates) if cull else np.zeros(0, dtype=int)
+        self._groups = m.geom_group[self._cullable].copy()
+        self._radius = m.geom_rbound[self._cullable].copy()
+        self._tan_y = {}
+        for cam_id in self._ids.values():
+            self._tan_y[cam_id] = math.tan(math.radians(m.cam_fovy[cam_id]) / 2)
+
+    def _cull(self, data: mujoco.MjData, cam_id: int) -> None:
+        """Move the geoms wholly outside camera `cam_id`'s view to the undrawn group.
+
+        A geom's bounding sphere (`geom_rbound` about `geom_xpos`, the positions the scene is
+        drawn from) is tested against the view's four side planes and its apex: a geom left out
+        would not have touched a pixel, so the image is the same (a test checks it). Lighting has
+        no shadows or reflections here, so no geom affects another's pixels."""
+        if not len(self._cullable):
+            return
+        rel = (data.geom_xpos[self._cullable] - data.cam_xpos[cam_id]) @ data.cam_xmat[cam_id].reshape(3, 3)
+        x, y, depth = rel[:, 0], rel[:, 1], -rel[:, 2]  # Camera frame: x right, y up, looking along -z.
+        tan_y = self._tan_y[cam_id]
+        tan_x = tan_y * self.width / self.height
+        r = self._radius
+        inside = ((depth > -r)
+                  & (np.abs(x) - depth * tan_x <= r * math.sqrt(1.0 + tan_x * tan_x))
+                  & (np.abs(y) - depth * tan_y <= r * math.sqrt(1.0 + tan_y * tan_y)))
+        self.model.geom_group[self._cullable] = np.where(inside, self._groups, _CULLED_GROUP)
+
+    def _uncull(self) -> None:
+        if len(self._cullable):
+            self.model.geom_group[self._cullable] = self._groups
+
     def _update_scene(self, data: mujoco.MjData, cam_id: int) -> None:
         self._camera.fixedcamid = cam_id
+        self._cull(data, cam_id)
         mujoco.mjv_updateScene(self.model, data, self._option, self._perturb, self._camera,
                                mujoco.mjtCatBit.mjCAT_ALL, self._scene)
 
@@ -240,7 +285,10 @@ class HeadCameras:
         if camera_name not in self._ids:
             raise ValueError(f"camera {camera_name!r} is not one of {self.camera_names}")
         self._check_open()
-        self._update_scene(data, self._ids[camera_name])
+        try:
+            self._update_scene(data, self._ids[camera_name])
+        finally:
+            self._uncull()
         rect = mujoco.MjrRect(0, 0, self.width, self.height)
         mujoco.mjr_render(rect, self._scene, self._mjr)
         mujoco.mjr_readPixels(self._one, None, rect, self._mjr)
@@ -257,12 +305,15 @@ class HeadCameras:
         camera). The arrays are fresh copies, safe to keep.
         """
         self._check_open()
-        for name in self.camera_names:
-            # A full scene update per camera (tens of microseconds) keeps each tile
-            # identical to what `render` draws: lights, the headlight included, follow the camera.
-            self._update_scene(data, self._ids[name])
-            x, y = self._tiles[name]
-            mujoco.mjr_render(mujoco.MjrRect(x, y, self.width, self.height), self._scene, self._mjr)
+        try:
+            for name in self.camera_names:
+                # A full scene update per camera (tens of microseconds) keeps each tile
+                # identical to what `render` draws: lights, the headlight included, follow the camera.
+                self._update_scene(data, self._ids[name])
+                x, y = self._tiles[name]
+                mujoco.mjr_render(mujoco.MjrRect(x, y, self.width, self.height), self._scene, self._mjr)
+        finally:
+            self._uncull()
         mujoco.mjr_readPixels(self._pixels, None, mujoco.MjrRect(0, 0, self._buffer_w, self._buffer_h), self._mjr)
         images = {}
         for name in self.camera_names:

@@ -220,3 +220,46 @@ def test_render_speed_four_robots():
         per_frame = (time.perf_counter() - start) / (n * 4)
     print(f"render: {per_frame * 1e3:.2f} ms a frame (4 robots, render_all)")
     assert per_frame < 10e-3
+
+
+def test_culling_leaves_the_pixels_as_they_were():
+    """Leaving out the geoms outside each view: the same images, bit for bit, over a walking match."""
+    from switchsim.config import Config
+    from switchsim.match import Match
+
+    m = Match(Config().replace(match={"perception": "global", "seed": 0}))
+    names = [m.model.camera(r.camera_id).name for r in m.robots]
+    groups = m.model.geom_group.copy()
+    with HeadCameras(m.model, names, cull=False) as plain, HeadCameras(m.model, names, cull=True) as culled:
+        left_out = []
+        original = culled._cull
+
+        def counting(data, cam_id):
+            original(data, cam_id)
+            left_out.append(int((m.model.geom_group[culled._cullable] == head_cameras._CULLED_GROUP).sum()))
+
+        culled._cull = counting
+        for _ in range(8):
+            m.play(0.5)
+            a, b = plain.render_all(m.data), culled.render_all(m.data)
+            for name in names:
+                np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+            np.testing.assert_array_equal(m.model.geom_group, groups)  # Restored after every frame.
+        assert sum(left_out) > 0  # It did leave some out: the test compared something.
+    m.close()
+
+
+def test_culling_leaves_out_what_is_behind(orientation_scene):
+    """Camera a looks along +x: the boxes at x = 2 are in view; a box behind it is left out."""
+    model, data, cameras = orientation_scene
+    behind = mujoco.MjModel.from_xml_string(_ORIENTATION_XML.replace(
+        '<camera name="a/head_camera"', '<geom name="behind" type="box" pos="-2 0 0.3" size="0.1 0.1 0.1"/>\n'
+        '    <camera name="a/head_camera"'))
+    d = mujoco.MjData(behind)
+    mujoco.mj_forward(behind, d)
+    with HeadCameras(behind) as cams:
+        cams._cull(d, cams._ids["a/head_camera"])
+        hidden = {mujoco.mj_id2name(behind, mujoco.mjtObj.mjOBJ_GEOM, g) for g in range(behind.ngeom)
+                  if behind.geom_group[g] == head_cameras._CULLED_GROUP}
+        cams._uncull()
+    assert hidden == {"behind"}
