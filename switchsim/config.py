@@ -93,11 +93,11 @@ class MatchConfig:
         think about its first instant. Each robot's frames then take effect one
         brain period (32 ms) after the sensing they come from, as an OPEN-R
         robot fills its next effector buffers while the current ones play.
-        Faster with `global` or `oracle` perception on two or more cores; with
-        `camera` on two cores it is slower, as the camera thread already uses
-        the second core. The numbers do not depend on the thread: the same seed
-        gives the same match. False (the default) thinks and steps in turn,
-        with no latency.
+        Faster with `global` or `oracle` perception on two or more cores (by
+        about a third on two); with `camera` on two cores about as fast, as the
+        camera thread already uses the second core. The numbers do not depend
+        on the thread: the same seed gives the same match. False (the default)
+        thinks and steps in turn, with no latency.
       physics_dt: physics time step, seconds.
       pose_noise_xy: standard deviation of each robot's own-position noise, metres.
       pose_noise_heading: standard deviation of its heading noise, radians.

@@ -480,13 +480,15 @@ class Match:
 
     def _check_stable(self) -> None:
         data = self.data
-        bad = [mujoco.mjtWarning(i).name for i in range(len(data.warning)) if data.warning[i].number > 0]
+        warned = data.warning.number  # One count per mjtWarning.
+        if not warned.any() and np.isfinite(data.qpos).all():
+            return
+        bad = [mujoco.mjtWarning(i).name for i in np.flatnonzero(warned)]
         bad = [w for w in bad if w not in ("mjWARN_CONTACTFULL", "mjWARN_CNSTRFULL")] or bad
-        if bad or not np.all(np.isfinite(data.qpos)):
-            raise SimulationError(
-                f"unstable simulation at t={data.time:.3f} s: "
-                + (", ".join(bad) if bad else "non-finite state (NaN/inf in qpos)")
-                + "; try a smaller match.physics_dt")
+        raise SimulationError(
+            f"unstable simulation at t={data.time:.3f} s: "
+            + (", ".join(bad) if bad else "non-finite state (NaN/inf in qpos)")
+            + "; try a smaller match.physics_dt")
 
     # --- A whole match ----------------------------------------------------------------------
 

@@ -5,7 +5,7 @@ Rows, side by side in one run (choose some with `--rows`):
 - `paper-camera`, `paper-oracle`, `paper-global`: the paper's setup, one team
   of 4 and no opponents, at each perception level;
 - `4v4-camera`, `4v4-global`: 4 against 4 (red plays `switch`);
-- `paper-global-pt`, `4v4-global-pt`: the same with `match.physics_thread`
+- `paper-camera-pt`, `paper-global-pt`, `4v4-global-pt`: the same with `match.physics_thread`
   (the physics on a worker thread, frames played one brain period late);
 - `physics-4`, `physics-8`: raw `mujoco.mj_step` on our own composed 4- and
   8-robot worlds, controls held (`switchsim.bench.physics.measure`): the
@@ -45,6 +45,7 @@ STAGES = ("physics", "rendering", "detection", "brains", "radio", "referee", "lo
 # name -> (setup, team_size, opponents, perception, further [match] keys).
 _MATCH_ROWS = {
     "paper-camera": ("paper: 4, no opponents", 4, "none", "camera", {}),
+    "paper-camera-pt": ("paper, physics thread", 4, "none", "camera", {"physics_thread": True}),
     "paper-oracle": ("paper: 4, no opponents", 4, "none", "oracle", {}),
     "paper-global": ("paper: 4, no opponents", 4, "none", "global", {}),
     "paper-global-pt": ("paper, physics thread", 4, "none", "global", {"physics_thread": True}),

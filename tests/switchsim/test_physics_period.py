@@ -127,3 +127,13 @@ def test_physics_thread_runs_jobs_and_hands_back_errors():
 def test_physics_thread_must_be_a_bool():
     with pytest.raises(config.ConfigError, match="physics_thread"):
         config.Config().replace(match={"physics_thread": "yes"})
+
+
+@pytest.mark.parametrize("physics_thread", [False, True])
+def test_an_unstable_simulation_is_an_error_naming_the_warning(physics_thread):
+    m = match.Match(_cfg(physics_thread=physics_thread))
+    m.play(0.1)
+    m.data.qvel[m.world.ball_qvel] = np.nan  # MuJoCo's step reports a bad qvel.
+    with pytest.raises(match.SimulationError, match=r"unstable simulation at t=.*mjWARN_BADQVEL"):
+        m.tick()
+    m.close()
