@@ -73,9 +73,11 @@ class PhysicsThread:
             job = self._job
             if self._closed or job is None:
                 return
+            self._job = None  # Hold no reference to the caller's objects between jobs.
             self._started.set()
             try:
                 job()
             except BaseException as e:  # Handed to the caller by join().
                 self._error = e
+            del job
             self._done.set()
