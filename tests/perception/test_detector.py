@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -199,17 +197,3 @@ def test_default_hue_window_holds_the_ball_and_excludes_neighbours():
     assert not (c.hue_min - 3 < hue(colours.TEAM_COLOURS["red"]) < c.hue_max + 3)
     assert not (c.hue_min - 3 < hue(colours.BEACON_PINK) < c.hue_max + 3)
 
-
-def test_detector_is_fast(detector):
-    """DESIGN target ≤ 1 ms a frame; aim ≤ 0.3 ms. Generous bound here so a loaded CI machine passes."""
-    image = draw_disc(field_image(), 100.0, 100.0, 8.0, ORANGE)
-    empty = field_image()
-    for _ in range(20):
-        detector.detect(image)
-    n = 300
-    start = time.perf_counter()
-    for _ in range(n):
-        detector.detect(image)
-        detector.detect(empty)
-    per_frame = (time.perf_counter() - start) / (2 * n)
-    assert per_frame < 1e-3, f"{per_frame * 1e3:.3f} ms a frame"

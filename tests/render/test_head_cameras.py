@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 import os
-import time
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -200,11 +199,10 @@ def test_forward_kinematics_matches_mujoco():
         np.testing.assert_allclose(camera.rotation, camera_frame_from_mujoco(data.cam_xmat[cam]), atol=1e-9)
 
 
-def test_render_speed_four_robots():
-    """DESIGN target: ≤ 2 ms a frame with 4 robots on the field (on this machine's CPU renderer).
+def test_four_robots_at_kickoff_see_four_different_pictures():
+    """Every robot's tile of `render_all` is its own view: lit, not blank, unlike the others'.
 
-    The bound here is loose (a loaded CI machine); the measured figure is printed.
-    """
+    (The time a frame takes is a figure for `switchsim bench perception`, not a test.)"""
     from arena.composer import compose
 
     world = compose(2, 2)
@@ -212,14 +210,11 @@ def test_render_speed_four_robots():
     world.reset_to_kickoff(data)
     with HeadCameras(world.model) as cameras:
         assert len(cameras.camera_names) == 4
-        cameras.render_all(data)
-        n = 40
-        start = time.perf_counter()
-        for _ in range(n):
-            cameras.render_all(data)
-        per_frame = (time.perf_counter() - start) / (n * 4)
-    print(f"render: {per_frame * 1e3:.2f} ms a frame (4 robots, render_all)")
-    assert per_frame < 10e-3
+        images = cameras.render_all(data)
+    tiles = [images[name] for name in cameras.camera_names]
+    for tile in tiles:
+        assert tile.shape == (ers7.CAMERA_HEIGHT, ers7.CAMERA_WIDTH, 3) and tile.std() > 5
+    assert all(not np.array_equal(tiles[i], tiles[j]) for i in range(4) for j in range(i + 1, 4))
 
 
 def test_culling_leaves_the_pixels_as_they_were():
