@@ -30,6 +30,9 @@ def _add_match_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--perception", help="camera, oracle or global (default camera)")
     g.add_argument("--rules", help="paper (ball to the centre after a goal) or league (default paper)")
     g.add_argument("--loss", type=float, help="radio message loss probability, 0-1 (default 0)")
+    g.add_argument("--physics-thread", action=argparse.BooleanOptionalAction, default=None,
+                   help="step the physics on a worker thread while the brains think; motion frames then "
+                        "take effect one brain period (32 ms) late (match.physics_thread; default off)")
 
 
 def config_from_args(args: argparse.Namespace) -> cfg.Config:
@@ -39,6 +42,7 @@ def config_from_args(args: argparse.Namespace) -> cfg.Config:
         "minutes": args.minutes, "seed": args.seed, "team_size": args.team_size,
         "opponents": args.opponents, "coordination": args.coordination,
         "perception": args.perception, "rules": args.rules,
+        "physics_thread": getattr(args, "physics_thread", None),
     }.items() if v is not None}
     sections = {"match": match}
     if getattr(args, "loss", None) is not None:

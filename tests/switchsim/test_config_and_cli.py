@@ -96,3 +96,17 @@ def test_shipped_default_toml_is_the_defaults():
 
     path = pathlib.Path(switchsim.__file__).parent / "default.toml"
     assert config.load(path) == config.Config()
+
+
+def test_physics_thread_flag_overrides_the_file(tmp_path):
+    from switchsim import cli
+
+    (tmp_path / "c.toml").write_text("[match]\nphysics_thread = true\n")
+    def _parse(argv):
+        return cli.build_parser().parse_args(argv)
+
+    for argv, expected in (([], True), (["--no-physics-thread"], False)):
+        args = _parse(["run", "--config", str(tmp_path / "c.toml"), *argv])
+        assert cli.config_from_args(args).match.physics_thread is expected
+    assert cli.config_from_args(_parse(["run", "--physics-thread"])).match.physics_thread is True
+    assert cli.config_from_args(_parse(["run"])).match.physics_thread is False
