@@ -11,7 +11,9 @@ many motion frames at once); head cameras when a frame is due (`camera_hz`);
 radio rounds at the coordination's message rate.
 
 `Match.timings` accumulates the wall seconds spent in each stage (physics,
-rendering, detection, brains, radio, sensing, referee, logging) for
+rendering, detection, brains, radio, sensing, referee, logging, and
+physics_wait: with `match.physics_thread`, the main thread's wait for the
+physics worker, whose own busy time is then `physics`) for
 `switchsim bench speed`.
 """
 
@@ -133,7 +135,7 @@ class Match:
         self._control = np.empty((1, period_steps, self.model.nu))
         self._states = np.empty((1, period_steps, n_state))
         self._period_seconds = 0.0
-        self._trace_data, self._trace_qpos = mujoco.MjData(self.model), mujoco.MjData(self.model)
+        self._trace_data, self._trace_state = mujoco.MjData(self.model), mujoco.MjData(self.model)
         self._pipelined = mc.physics_thread
         self._physics_worker = PhysicsThread() if mc.physics_thread else None  # None: steps inline.
         self._next_frames = np.zeros_like(self._frames)  # With the physics thread: decided now, played next.
@@ -196,8 +198,8 @@ class Match:
         return mc.motion_frames * mc.control_every * self.model.opt.timestep
 
     def tick(self) -> None:
-        """One brain period: referee, sense, think and act for every robot, then physics through the
-        `motion_frames` control ticks, a new row of servo targets each.
+        """One brain period: every robot senses, thinks and acts, the referee looks, and the physics
+        runs through the `motion_frames` control ticks, a new row of servo targets each.
 
         With `match.physics_thread` the physics of this period runs on a worker thread while the
         brains think about its first instant; what they decide is played in the next period.
@@ -385,9 +387,9 @@ class Match:
         before = self._state0[0] if step < 2 else self._states[0, step - 2]
         mujoco.mj_setState(model, scratch, before, _FULL_PHYSICS)
         mujoco.mj_kinematics(model, scratch)
-        qpos = self._trace_qpos
-        mujoco.mj_setState(model, qpos, self._states[0, step - 1], _FULL_PHYSICS)
-        self._record(qpos.time, actions, qpos, scratch)
+        state = self._trace_state
+        mujoco.mj_setState(model, state, self._states[0, step - 1], _FULL_PHYSICS)
+        self._record(state.time, actions, state, scratch)
 
     def _play_held(self, frames: np.ndarray, actions: list) -> tuple[float, float]:
         """Step by step, with the scenario's hold after every step. Returns (physics, logging) seconds."""

@@ -130,7 +130,8 @@ def test_physics_thread_must_be_a_bool():
 
 
 @pytest.mark.parametrize("physics_thread", [False, True])
-def test_an_unstable_simulation_is_an_error_naming_the_warning(physics_thread):
+def test_an_unstable_simulation_is_an_error_naming_the_warning(physics_thread, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo logs the warning to MUJOCO_LOG.TXT in the working folder.
     m = match.Match(_cfg(physics_thread=physics_thread))
     m.play(0.1)
     m.data.qvel[m.world.ball_qvel] = np.nan  # MuJoCo's step reports a bad qvel.
