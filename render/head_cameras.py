@@ -21,7 +21,11 @@ multisampling), `numslices`/`numstacks` low (spheres and capsules of ~100
 triangles instead of ~900), `numquads = 1` (unsubdivided box faces), and
 turns off shadows, reflections, haze, the skybox and post-processing in its
 scene. Pass `fast_visuals=False` to leave
-the model's quality as it is (e.g. for a broadcast-quality look).
+the model's quality as it is (e.g. for a broadcast-quality look). Each camera
+also leaves out the geoms wholly outside its view (`cull`, on by default): the
+same pixels, ~20 % less drawing with 4 or 8 robots on the field. It does so by
+moving them, while that camera's scene is built, to a geom group the scene
+does not draw (`model.geom_group`, which the physics never reads).
 
 Backend: `MUJOCO_GL` chooses it (egl, osmesa or glfw); unset, it is set to
 `egl` when this module is imported. The context is made from that backend at

@@ -5,8 +5,9 @@ Rows, side by side in one run (choose some with `--rows`):
 - `paper-camera`, `paper-oracle`, `paper-global`: the paper's setup, one team
   of 4 and no opponents, at each perception level;
 - `4v4-camera`, `4v4-global`: 4 against 4 (red plays `switch`);
-- `paper-camera-pt`, `paper-global-pt`, `4v4-global-pt`: the same with `match.physics_thread`
-  (the physics on a worker thread, frames played one brain period late);
+- `paper-camera-pt`, `paper-global-pt`, `4v4-global-pt`: the same with
+  `match.physics_thread` (the physics on a worker thread, frames played one
+  brain period late);
 - `physics-4`, `physics-8`: raw `mujoco.mj_step` on our own composed 4- and
   8-robot worlds, controls held (`switchsim.bench.physics.measure`): the
   ceiling every match runs under;
@@ -19,14 +20,15 @@ Rows, side by side in one run (choose some with `--rows`):
 Each match row is built, warmed up for `--warmup` game seconds (not timed),
 then `Match.play(--seconds)` is timed. With `--repeat N` every row runs N
 times, the rows taking turns (so a slow spell of a shared machine falls on
-all of them), and each row shows its median run, with the range of the N. The second table splits each match
-row's wall time by stage from `Match.timings` (accumulated wall seconds per
-stage, zeroed after the warm-up): physics, rendering, detection, brains,
-radio, referee, logging, then any further stage the Match reports (such as
-sensing); "other" is the wall time minus the sum of them all. With
-`match.physics_thread` (the default) the physics runs on a worker thread
-beside the main thread's stages: its column is the worker's busy time, the
-main thread's wait for it is `physics_wait`, and "other" leaves physics out.
+all of them), and each row shows its median run, with the range of the N.
+The second table splits each match row's wall time by stage from
+`Match.timings` (accumulated wall seconds per stage, zeroed after the
+warm-up): physics, rendering, detection, brains, radio, referee, logging,
+then any further stage the Match reports (such as sensing); "other" is the
+wall time minus the sum of them all. In the `-pt` rows the physics runs on a
+worker thread beside the main thread's stages: its column is the worker's
+busy time, the main thread's wait for it is `physics_wait`, and "other"
+leaves physics out.
 It prints figures only; nothing is asserted about speed.
 """
 
