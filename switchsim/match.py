@@ -335,7 +335,7 @@ class Match:
             due = due[1:]
         mujoco.mj_getState(model, data, self._state0[0], _FULL_PHYSICS)
         self._warmstart0[0] = data.qacc_warmstart
-        self._control[0] = np.repeat(frames, steps, axis=0)
+        self._control[0].reshape(len(frames), steps, -1)[:] = frames[:, None, :]  # Each row, `steps` times.
         tb = perf_counter()
         if concurrently is None or self._physics_worker is None:
             self._rollout_period()

@@ -153,7 +153,7 @@ def measure_match(config, seconds: float, warmup_s: float = 1.0) -> dict[str, An
             match.sensors.close()  # Frees the head cameras' GL contexts before the next row.
     return {"rtf": game / wall if wall > 0 else math.inf, "wall_s": wall, "game_s": game,
             "build_s": build, "robots": robots, "timings": timings,
-            "physics_thread": bool(getattr(config.match, "physics_thread", False))}
+            "physics_thread": config.match.physics_thread}
 
 
 def measure_physics(robots: int, seconds: float) -> dict[str, Any]:
