@@ -21,13 +21,18 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(BIN)/switchsim run --out runs/default --video runs/default/match.mp4
 
-## test: the whole test suite, slow tests included
+# The suite runs on every CPU core (pytest-xdist, `-n auto`): each test is a process of its own
+# state, and the long match tests would otherwise leave one core idle. `PYTEST_WORKERS=0` runs
+# it in this process, one test after another.
+PYTEST_WORKERS ?= auto
+
+## test: the whole test suite, slow tests included, on every core
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -m "slow or not slow"
+	$(BIN)/python -m pytest -q -m "slow or not slow" -n $(PYTEST_WORKERS)
 
 ## test-fast: the suite without the tests marked slow
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not slow"
+	$(BIN)/python -m pytest -q -m "not slow" -n $(PYTEST_WORKERS)
 
 clean:
 	rm -rf $(VENV) runs .pytest_cache

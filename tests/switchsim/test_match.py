@@ -52,7 +52,9 @@ def test_ball_rolled_into_goal_is_counted():
 @pytest.mark.slow
 def test_striker_scores_within_a_few_minutes_without_opponents():
     m = match.Match(config.Config().replace(match={"minutes": 3, "perception": "global", "seed": 1}))
-    m.play()
+    # Played in 5-s pieces and stopped at the first goal: the claim is "a goal within 3 minutes".
+    while m.data.time < m.config.match.duration_s and m.score["blue"] == 0:
+        m.play(5.0)
     assert m.score["blue"] >= 1, m.events.of_type("ball_out")
 
 
