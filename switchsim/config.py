@@ -38,6 +38,7 @@ import models
 from arena.dimensions import PLAYERS_PER_TEAM, Team
 from coordination.config import CoordinationConfig, RadioConfig
 from coordination.strategies import STRATEGY_NAMES
+from controllers.walk import CONTROL_DT
 from switchsim.config_checks import ConfigError, _check, _choice, _non_negative, _positive  # noqa: F401 - re-exported
 from switchsim.physics_config import (CONES, CONTACTS, JACOBIANS, MAX_TIMESTEP, MIN_TIMESTEP,  # noqa: F401 - re-exported
                                       PhysicsConfig, _CONTROL_PERIOD_TOLERANCE, control_every, physics_options)
@@ -126,7 +127,7 @@ class MatchConfig:
     camera_hz: float = 30.0
     camera_thread: bool = True
     physics_thread: bool = False
-    control_hz: float = 125.0
+    control_hz: float = 1.0 / CONTROL_DT  # 125 Hz: the motion frame rate has its home in controllers.walk.
     motion_frames: int = 4
     pose_noise_xy: float = 0.02
     pose_noise_heading: float = 0.02
