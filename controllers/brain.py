@@ -47,7 +47,7 @@ from coordination.world_model import WorldModel
 from perception.ball_estimate import (BallEstimate, EstimateConfig, camera_in_robot, estimate_ball,
                                       expected_in_view)
 from perception.ball_filter import BallFilter
-from perception.colour_table import default_table
+from perception.colour_table import default_table, yuv_cells
 from perception.detector import BallDetector
 
 ORACLE_COVARIANCE = 0.05 ** 2  # m² per axis assumed for an oracle percept.
@@ -126,6 +126,11 @@ class Brain:
             dims, role_skills_lib.ROLE_SKILLS if skill_registry is None else skill_registry)
         self.last_detection = None
         self.detect_seconds = 0.0  # Wall time in the detector, for the match's stage timings.
+        # CPU time (`time.process_time`) converting frames to YUV cells (once a frame, for both the ball's
+        # and the landmarks' colour tables) and in the ball detector: the localisation bench's cost row.
+        self.convert_cpu = 0.0
+        self.detect_cpu = 0.0
+        self.frames_converted = 0
         self.last_estimate: BallEstimate | None = None
         self.role: Role | None = Role.GOALKEEPER if player == GOALKEEPER_PLAYER else None
         self._ctrl = self.walk.stand_targets()
@@ -166,12 +171,13 @@ class Brain:
         (`switchsim.team` does this for all robots at once)."""
         t = obs.t
         pose_std = None
+        cells = self._convert(obs.frame)
         if self.localiser is not None:
-            pose_std = self.localiser.localise(obs, self.walk, self.getup.down)
+            pose_std = self.localiser.localise(obs, self.walk, self.getup.down, cells)
         elif obs.pose is None:
             raise ValueError(f"{self.team}/{self.player}: the observation has no pose; a brain under camera "
                              "localisation (localisation='camera') estimates its own")
-        belief = self._perceive(obs)
+        belief = self._perceive(obs, cells)
         heard = False
         for message in obs.messages:
             heard |= self.world_model.ingest(message, t)
@@ -298,13 +304,25 @@ class Brain:
 
     # --- perception --------------------------------------------------------------------------
 
-    def _perceive(self, obs: Observation):
+    def _convert(self, frame):
+        """A camera frame's YUV cells, converted once for the ball's and the landmarks' tables (or None)."""
+        if self.perception != "camera" or frame is None or self.detector.table is None:
+            return None
+        t0, c0 = time.perf_counter(), time.process_time()
+        cells = yuv_cells(frame.image, self.detector.table.bits)
+        self.frames_converted += 1
+        self.convert_cpu += time.process_time() - c0
+        self.detect_seconds += time.perf_counter() - t0  # The ball's stage did this conversion before.
+        return cells
+
+    def _perceive(self, obs: Observation, cells=None):
         if self.perception == "camera":
             frame = obs.frame
             if frame is None:
                 return self._belief
-            t0 = time.perf_counter()
-            detection = self.detector.detect(frame.image)
+            t0, c0 = time.perf_counter(), time.process_time()
+            detection = self.detector.detect(frame.image, cells)
+            self.detect_cpu += time.process_time() - c0
             self.detect_seconds += time.perf_counter() - t0
             self.last_detection = detection
             # The head's pose when the image was taken, not now: the frame may arrive late.

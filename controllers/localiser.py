@@ -64,7 +64,8 @@ class SelfLocaliser:
         self.glancer = LandmarkGlance(looks) if active_vision else None
         self.estimate: PoseEstimate = self.mcl.estimate()
         self.last_percepts: list = []
-        self.seconds = 0.0  # Wall time in detection and the filter (the benchmark's cost per frame).
+        self.seconds = 0.0  # Wall time in detection and the filter.
+        self.cpu_seconds = 0.0  # CPU time (`time.process_time`) in them: the benchmark's cost per frame.
         self.frames = 0
         self._last_t: float | None = None
         self._v_start = np.zeros(3)
@@ -76,10 +77,13 @@ class SelfLocaliser:
         self._walked = False
         self._v_start = np.zeros(3)
 
-    def localise(self, obs, walk, down: bool) -> tuple[float, float]:
+    def localise(self, obs, walk, down: bool, cells=None) -> tuple[float, float]:
         """Update from this period's observation; write the estimate into `obs.pose` (and the new
-        frame's pose at capture). Returns the estimate's (position std m, heading std rad)."""
-        t0 = time.perf_counter()
+        frame's pose at capture). Returns the estimate's (position std m, heading std rad).
+
+        `cells`: the frame already converted for the colour tables (`perception.colour_table.yuv_cells`,
+        shared with the ball detector), or None to convert it here."""
+        t0, c0 = time.perf_counter(), time.process_time()
         t = obs.t
         if obs.placed is not None:
             self.mcl.reset(obs.placed)
@@ -100,7 +104,7 @@ class SelfLocaliser:
             neck_tilt, head_pan, head_nod = frame.joints[12:15]
             camera = camera_in_robot(neck_tilt, head_pan, head_nod, frame.trunk_height, frame.trunk_roll,
                                      frame.trunk_pitch)
-            self.last_percepts = self.detector.detect(frame.image, camera)
+            self.last_percepts = self.detector.detect(frame.image, camera, cells)
             since = self.odometry.since(frame.t)
             if self.last_percepts:
                 self.mcl.update(self.last_percepts, since)
@@ -109,6 +113,7 @@ class SelfLocaliser:
         obs.pose = est.pose
         if frame is not None and frame.pose is None:
             frame.pose = _undo(est.pose, since)
+        self.cpu_seconds += time.process_time() - c0
         self.seconds += time.perf_counter() - t0
         return est.std_xy, est.std_theta
 

@@ -211,22 +211,34 @@ class MonteCarloLocaliser:
         """(per-particle likelihood of all usable percepts, their count) at `particles` (default the cloud)."""
         p = self.particles if particles is None else particles
         out = np.ones(len(p))
-        used = 0
         floor = self.config.outlier
+        known = []
         for percept in percepts:
             lm = self.landmarks.get(percept.name)
             if lm is None:
                 self.dropped += 1
-                continue
-            used += 1
-            dx, dy = lm[0] - p[:, 0], lm[1] - p[:, 1]
-            err = _wrap(np.arctan2(dy, dx) - p[:, 2] - percept.bearing) / percept.bearing_sigma
-            q = err * err
-            if percept.distance is not None:
-                e = (np.hypot(dx, dy) - percept.distance) / percept.distance_sigma
-                q = q + e * e
-            out *= floor + (1.0 - floor) * np.exp(-0.5 * q)
-        return out, used
+            else:
+                known.append((lm, percept))
+        if not known:
+            return out, 0
+        # All percepts at once: (particles, percepts) arrays, one numpy call per step.
+        lx = np.array([lm[0] for lm, _ in known])
+        ly = np.array([lm[1] for lm, _ in known])
+        bearing = np.array([q.bearing for _, q in known])
+        bearing_sigma = np.array([q.bearing_sigma for _, q in known])
+        dx, dy = lx - p[:, 0:1], ly - p[:, 1:2]
+        err = _wrap(np.arctan2(dy, dx) - p[:, 2:3] - bearing) / bearing_sigma
+        q = err * err
+        ranged = [j for j, (_, percept) in enumerate(known) if percept.distance is not None]
+        if ranged:
+            distance = np.array([known[j][1].distance for j in ranged])
+            distance_sigma = np.array([known[j][1].distance_sigma for j in ranged])
+            e = (np.hypot(dx[:, ranged], dy[:, ranged]) - distance) / distance_sigma
+            q[:, ranged] += e * e
+        like = floor + (1.0 - floor) * np.exp(-0.5 * q)
+        for j in range(len(known)):  # In percept order, as one at a time would.
+            out *= like[:, j]
+        return out, len(known)
 
     def update(self, percepts: Iterable, since: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> float:
         """Weigh the cloud by one frame's percepts; reset from them when the evidence is low.
@@ -331,18 +343,24 @@ class MonteCarloLocaliser:
         w, p = self.weights, self.particles
         c = self.config
         x, y = float(np.dot(w, p[:, 0])), float(np.dot(w, p[:, 1]))
-        theta = math.atan2(float(np.dot(w, np.sin(p[:, 2]))), float(np.dot(w, np.cos(p[:, 2]))))
-        d = np.column_stack([p[:, 0] - x, p[:, 1] - y, _wrap(p[:, 2] - theta)])
+        sin, cos = np.sin(p[:, 2]), np.cos(p[:, 2])
+        theta = math.atan2(float(np.dot(w, sin)), float(np.dot(w, cos)))
+        d = np.empty_like(p)
+        np.subtract(p[:, 0], x, out=d[:, 0])
+        np.subtract(p[:, 1], y, out=d[:, 1])
+        d[:, 2] = _wrap(p[:, 2] - theta)
         cov = (d * w[:, None]).T @ d
         if cov[0, 0] + cov[1, 1] <= (c.cluster_xy / 2) ** 2 and cov[2, 2] <= (c.cluster_theta / 2) ** 2:
             return _estimate(x, y, theta, cov)  # One compact mode: its mean is the cloud's.
         # The heaviest cell of a coarse grid (cluster_xy squares, 8 heading sectors) picks the mode.
-        cells = (np.floor(p[:, 0] / c.cluster_xy).astype(np.int64) * 1009
-                 + np.floor(p[:, 1] / c.cluster_xy).astype(np.int64)) * 8 \
-            + np.floor((p[:, 2] + math.pi) / (TWO_PI / 8)).astype(np.int64) % 8
-        keys, inverse = np.unique(cells, return_inverse=True)
-        seed = int(np.argmax(np.bincount(inverse, weights=w, minlength=len(keys))))
-        members = inverse == seed
+        # Cells numbered densely in (x, y, sector) order: the first heaviest is the same cell as a sort's.
+        ix = np.floor(p[:, 0] / c.cluster_xy).astype(np.int64)
+        iy = np.floor(p[:, 1] / c.cluster_xy).astype(np.int64)
+        ix -= ix.min()
+        iy -= iy.min()
+        cells = (ix * (int(iy.max()) + 1) + iy) * 8 + np.floor((p[:, 2] + math.pi) / (TWO_PI / 8)).astype(np.int64) % 8
+        seed = int(np.argmax(np.bincount(cells, weights=w)))
+        members = cells == seed
         wm = w[members]
         sm = wm.sum()
         cx, cy = float(np.dot(wm, p[members, 0]) / sm), float(np.dot(wm, p[members, 1]) / sm)
@@ -352,7 +370,7 @@ class MonteCarloLocaliser:
         wn = w[near]
         sn = wn.sum()
         x, y = float(np.dot(wn, p[near, 0]) / sn), float(np.dot(wn, p[near, 1]) / sn)
-        theta = math.atan2(float(np.dot(wn, np.sin(p[near, 2]))), float(np.dot(wn, np.cos(p[near, 2]))))
+        theta = math.atan2(float(np.dot(wn, sin[near])), float(np.dot(wn, cos[near])))
         d = np.column_stack([p[:, 0] - x, p[:, 1] - y, _wrap(p[:, 2] - theta)])
         return _estimate(x, y, theta, (d * w[:, None]).T @ d)
 

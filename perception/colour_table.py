@@ -9,6 +9,8 @@ model's material colours):
     table = ColourTable.build(samples)       # samples: (rgb, ball_mask, ignore_mask) triples
     table.save("ball.npz"); table = ColourTable.load("ball.npz")
     mask = table.classify(rgb)               # (H, W) uint8, 255 where the colour is the ball's
+    cells = yuv_cells(rgb)                   # one conversion per frame, shared by every table:
+    mask = table.classify_cells(cells)       # the same mask
 
 The YUV cube (OpenCV's RGB -> YUV, 8 bits a channel) is quantised to
 `bits` bits a channel (32³ cells at 5 bits). A cell is the ball's when, over
@@ -25,12 +27,53 @@ from __future__ import annotations
 import dataclasses
 import json
 import pathlib
-from typing import Iterable
+from typing import Iterable, NamedTuple
 
 import cv2
 import numpy as np
 
 TABLES_DIR = pathlib.Path(__file__).resolve().parent / "tables"
+
+
+class YuvCells(NamedTuple):
+    """A frame converted once for every colour table (the ball's, the landmarks'): each pixel's
+    quantised YUV cell, packed as one uint32 per pixel, Y' | U' << 8 | V' << 16 with each channel
+    kept to `bits` bits ((H, W) uint32). `packed_lut` turns a table's lookup into one over this.
+
+    The conversion and the quantisation are most of a table lookup's cost; a brain does them once
+    per camera frame (`yuv_cells`) and hands the result to both detectors."""
+
+    index: np.ndarray
+    bits: int
+
+
+def yuv_cells(rgb: np.ndarray, bits: int = 5) -> YuvCells:
+    """The quantised YUV cells of an (H, W, 3) uint8 RGB frame (`YuvCells`), 3 to 8 bits a channel."""
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise ValueError(f"expected an (H, W, 3) uint8 RGB image, got shape {rgb.shape} dtype {rgb.dtype}")
+    if not (isinstance(bits, int) and 3 <= bits <= 8):
+        raise ValueError(f"yuv_cells keeps 3 to 8 bits a channel, got {bits!r}")
+    # Four bytes a pixel (the fourth, alpha, masked away) read as one little-endian uint32: the three
+    # channels quantised by one shift and one mask, without per-channel arrays.
+    yuva = cv2.cvtColor(cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV), cv2.COLOR_RGB2RGBA)
+    index = yuva.view(np.uint32)[..., 0]
+    if _BIG_ENDIAN:
+        index = index.byteswap()
+    index >>= 8 - bits
+    index &= ((1 << bits) - 1) * 0x010101
+    return YuvCells(index, bits)
+
+
+_BIG_ENDIAN = not np.little_endian
+
+
+def packed_lut(dense: np.ndarray, bits: int) -> np.ndarray:
+    """A lookup over `YuvCells.index` from one over the dense cell index Y' << 2b | U' << b | V'."""
+    packed = np.arange(1 << (16 + bits), dtype=np.int64)
+    m = (1 << bits) - 1
+    y, u, v = packed & m, (packed >> 8) & m, (packed >> 16) & m
+    valid = (packed & ~(m * 0x010101)) == 0
+    return np.where(valid, dense[(y << (2 * bits)) | (u << bits) | v], 0).astype(dense.dtype)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,6 +111,7 @@ class ColourTable:
         self.ball, self.bits, self.meta = ball, bits, dict(meta or {})
         self._lut = np.where(ball.ravel(), 255, 0).astype(np.uint8)
         self._shift = 8 - bits
+        self._packed: np.ndarray | None = None  # The lookup over `YuvCells.index`, made on first use.
 
     # --- building --------------------------------------------------------------------------------
 
@@ -111,7 +155,17 @@ class ColourTable:
 
     def classify(self, rgb: np.ndarray) -> np.ndarray:
         """The (H, W) uint8 mask (255 = the ball's colour) of an (H, W, 3) uint8 RGB image."""
-        return self._lut[_cell_index(rgb, self._shift, self.bits)]
+        if self.bits > 5:
+            return self._lut[_cell_index(rgb, self._shift, self.bits)]
+        return self.classify_cells(yuv_cells(rgb, self.bits))
+
+    def classify_cells(self, cells: YuvCells) -> np.ndarray:
+        """The same mask from a frame already converted (`yuv_cells`, with this table's bits)."""
+        if cells.bits != self.bits:
+            raise ValueError(f"YUV cells of {cells.bits} bits a channel given to a {self.bits}-bit colour table")
+        if self._packed is None:
+            self._packed = packed_lut(self._lut, self.bits)
+        return np.take(self._packed, cells.index)
 
     # --- files -----------------------------------------------------------------------------------
 

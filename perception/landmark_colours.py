@@ -23,10 +23,9 @@ from __future__ import annotations
 import json
 import pathlib
 
-import cv2
 import numpy as np
 
-from perception.colour_table import TABLES_DIR, ColourTable, TableRule, _cell_index
+from perception.colour_table import TABLES_DIR, ColourTable, TableRule, YuvCells, _cell_index, packed_lut, yuv_cells
 
 CLASSES = ("beacon_pink", "goal_sky_blue", "goal_yellow")  # Class k is label k + 1 in `classify`.
 PINK, SKY_BLUE, YELLOW = 1, 2, 3  # Label values.
@@ -51,7 +50,6 @@ class LandmarkColours:
         self.bits = bits.pop()
         if self.bits > 5:
             raise ValueError(f"landmark colour tables hold at most 5 bits a channel, got {self.bits}")
-        self._shift = 8 - self.bits
         lut = np.zeros(1 << (3 * self.bits), dtype=np.uint8)
         for label, name in enumerate(CLASSES, start=1):
             cells = tables[name].ball.ravel()
@@ -59,6 +57,7 @@ class LandmarkColours:
                 raise ValueError(f"landmark colour class {name!r} shares cells with another class")
             lut[cells] = label
         self._lut = lut
+        self._packed = packed_lut(lut, self.bits)  # The same lookup over `YuvCells.index`.
 
     @classmethod
     def build(cls, samples, rule: TableRule | None = None, meta: dict | None = None) -> "LandmarkColours":
@@ -87,12 +86,14 @@ class LandmarkColours:
 
     def classify(self, rgb: np.ndarray) -> np.ndarray:
         """(H, W) uint8 labels of an (H, W, 3) uint8 RGB image: 0 none, `PINK`, `SKY_BLUE`, `YELLOW`."""
-        if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
-            raise ValueError(f"expected an (H, W, 3) uint8 RGB image, got shape {rgb.shape} dtype {rgb.dtype}")
-        # The cell index as uint16 (15 bits at 5 bits a channel): about twice as fast as intp here.
-        cells = (cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV) >> self._shift).astype(np.uint16)
-        b = self.bits
-        return self._lut[(cells[..., 0] << (2 * b)) | (cells[..., 1] << b) | cells[..., 2]]
+        return self.classify_cells(yuv_cells(rgb, self.bits))
+
+    def classify_cells(self, cells: YuvCells) -> np.ndarray:
+        """The same labels from a frame already converted (`perception.colour_table.yuv_cells`, with
+        these tables' bits): the brain converts each frame once for the ball's table and these."""
+        if cells.bits != self.bits:
+            raise ValueError(f"YUV cells of {cells.bits} bits a channel given to {self.bits}-bit landmark tables")
+        return np.take(self._packed, cells.index)
 
     def save(self, path) -> None:
         """One compressed .npz with every class's packed table."""

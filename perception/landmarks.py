@@ -51,6 +51,7 @@ import numpy as np
 from arena.dimensions import (BEACON_BAND_HEIGHT, BEACON_RADIUS, DEFAULT_FIELD, GOAL_CROSSBAR_THICKNESS,
                               GOAL_POST_RADIUS, FieldDimensions)
 from perception.camera_geometry import DEFAULT_INTRINSICS, Intrinsics, Pose
+from perception.colour_table import YuvCells
 from perception.landmark_map import Landmark, LandmarkMap, landmark_map  # noqa: F401 - re-exported
 from perception.landmark_colours import PINK, SKY_BLUE, YELLOW, LandmarkColours, default_landmark_colours
 
@@ -168,15 +169,25 @@ class LandmarkDetector:
         self.post_height = dims.goal_height + GOAL_CROSSBAR_THICKNESS
         f = intrinsics.focal_px
         self._f = f
+        c = self.config
+        self._tan_low = math.tan(max(c.min_elevation - c.elevation_margin, -math.pi / 2 + 1e-6))
+        self._tan_high = math.tan(min(c.max_elevation + c.elevation_margin, math.pi / 2 - 1e-6))
+        self._row_t: dict[int, np.ndarray] = {}
 
-    def detect(self, rgb: np.ndarray, camera: Pose) -> list[LandmarkPercept]:
-        """Every beacon and goal post seen in `rgb`, taken from `camera` (its pose in the robot frame)."""
+    def detect(self, rgb: np.ndarray, camera: Pose, cells: YuvCells | None = None) -> list[LandmarkPercept]:
+        """Every beacon and goal post seen in `rgb`, taken from `camera` (its pose in the robot frame).
+
+        `cells`: the same frame already converted for the colour tables
+        (`perception.colour_table.yuv_cells`, shared with the ball detector), or None to convert here."""
         height, width = rgb.shape[:2]
         v0, v1 = self._rows(camera, height)
         if v1 <= v0:
             return []
         labels = np.zeros((height, width), dtype=np.uint8)
-        labels[v0:v1] = self.colours.classify(rgb[v0:v1])
+        if cells is not None and cells.bits == self.colours.bits:
+            labels[v0:v1] = self.colours.classify_cells(YuvCells(cells.index[v0:v1], cells.bits))
+        else:
+            labels[v0:v1] = self.colours.classify(rgb[v0:v1])
         blobs, components = self._blobs(labels)
         if not blobs:
             return []
@@ -206,12 +217,14 @@ class LandmarkDetector:
         """The rows [v0, v1) whose middle-column ray looks between the elevation limits."""
         c, k = self.config, self.intrinsics
         r = camera.rotation
-        t = -(np.arange(height) - k.cy) / k.focal_px  # The ray (1, 0, t) in the camera frame.
+        t = self._row_t.get(height)
+        if t is None:
+            t = self._row_t[height] = -(np.arange(height) - k.cy) / k.focal_px  # The ray (1, 0, t), camera frame.
         z = r[2, 0] + r[2, 2] * t
-        horizontal = np.hypot(r[0, 0] + r[0, 2] * t, r[1, 0] + r[1, 2] * t)
-        elevation = np.arctan2(z, horizontal)
-        keep = np.flatnonzero((elevation >= c.min_elevation - c.elevation_margin)
-                              & (elevation <= c.max_elevation + c.elevation_margin))
+        hx, hy = r[0, 0] + r[0, 2] * t, r[1, 0] + r[1, 2] * t
+        horizontal = np.sqrt(hx * hx + hy * hy)
+        # min <= elevation <= max, as tangents (the horizontal part is never negative).
+        keep = np.flatnonzero((z >= self._tan_low * horizontal) & (z <= self._tan_high * horizontal))
         if not len(keep):
             return 0, 0
         return int(keep[0]), int(keep[-1]) + 1
@@ -220,12 +233,19 @@ class LandmarkDetector:
 
     def _blobs(self, labels: np.ndarray) -> tuple[list[_Blob], dict[int, tuple]]:
         blobs, components = [], {}
+        # Only the box around every classified pixel is searched (usually a small part of the frame).
+        bx, by, bw, bh = cv2.boundingRect(labels)
+        if bw == 0 or bh == 0:
+            return blobs, components
+        crop = labels[by:by + bh, bx:bx + bw]
+        counts = np.bincount(crop.ravel(), minlength=YELLOW + 1)
         for label in (PINK, SKY_BLUE, YELLOW):
-            mask = (labels == label).view(np.uint8)
-            if cv2.countNonZero(mask) < self.config.min_pixels:
+            if counts[label] < self.config.min_pixels:
                 continue
+            mask = (crop == label).view(np.uint8)
             x0, y0, w0, h0 = cv2.boundingRect(mask)
             count, comp, stats, _ = cv2.connectedComponentsWithStats(mask[y0:y0 + h0, x0:x0 + w0], connectivity=8)
+            x0, y0 = x0 + bx, y0 + by
             components[label] = (comp, x0, y0)
             for k in range(1, count):
                 x, y, w, h, pixels = (int(s) for s in stats[k])
@@ -335,18 +355,21 @@ class LandmarkDetector:
         bx0, by0 = min(b.x for b in keep), min(b.y for b in keep)
         bx1, by1 = max(b.x + b.w for b in keep), max(b.y + b.h for b in keep)
         region = comp[by0 - cy0:by1 - cy0, bx0 - cx0:bx1 - cx0]
-        box = np.isin(region, [b.index for b in keep]) if len(keep) > 1 else region == keep[0].index
-        mask = np.zeros((height, width), dtype=bool)
-        mask[by0:by1, bx0:bx1] = box
+        if len(keep) > 1:
+            member = np.zeros(int(region.max()) + 1, dtype=bool)
+            member[[b.index for b in keep if b.index < len(member)]] = True
+            box = member[region]
+        else:
+            box = region == keep[0].index
         left, right = bx0, bx1 - 1
         tallest = float(box.sum(axis=0).max())
         out = []
         for column, edge_cut, image_side in ((left, left == 0, "left"), (right, right == width - 1, "right")):
             if edge_cut:
                 continue
-            span = slice(column, column + 2) if image_side == "left" else slice(column - 1, column + 1)
-            col_mask = mask[:, span].any(axis=1)
-            rows = np.flatnonzero(col_mask)
+            # The post's two outermost columns (the goal's pixels lie only inside its box).
+            span = slice(0, 2) if image_side == "left" else slice(max(box.shape[1] - 2, 0), box.shape[1])
+            rows = np.flatnonzero(box[:, span].any(axis=1)) + by0
             if len(rows) == 0 or (rows[-1] - rows[0] + 1) < c.post_ratio * tallest:
                 continue  # Shorter than the goal: a part hidden behind something, not the post.
             v_top, v_bottom = rows[0] - 0.5, rows[-1] + 0.5

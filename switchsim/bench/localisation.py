@@ -14,9 +14,11 @@ penalty positions) and unannounced (a kidnap: a scenario's `kidnap`, found
 only by sensor resetting). The recovery time is the game time from the move
 until the position error is back within 0.3 m (censored at the next move).
 
-Cost: wall seconds in landmark detection + the particle filter per robot per
-camera frame, beside the ball detector's per frame in the same run (a
-contended machine slows both alike: compare the two).
+Cost: CPU seconds (`time.process_time`: a shared machine's waits for a core
+left out) in landmark detection + the particle filter per robot per camera
+frame, the frame's YUV conversion (done once, shared with the ball detector)
+beside it, and the ball detector's own per frame in the same run; the wall
+time too. The target is checked on landmarks + filter + the whole conversion.
 
 `--plot FILE.png` draws one robot's estimated against true x, y and the error
 over time (matplotlib). Targets of issue 14 are printed met / not met.
@@ -102,8 +104,11 @@ def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool
     try:
         m.play(minutes * 60.0, progress=progress, on_tick=on_tick)
         loc_s = sum(b.localiser.seconds for b in m.brains)
+        loc_cpu = sum(b.localiser.cpu_seconds for b in m.brains)
         loc_frames = sum(b.localiser.frames for b in m.brains)
-        ball_s = sum(b.detect_seconds for b in m.brains)
+        ball_frames = sum(b.frames_converted for b in m.brains)
+        ball_cpu = sum(b.detect_cpu for b in m.brains)
+        convert_cpu = sum(b.convert_cpu for b in m.brains)
         resets = sum(b.localiser.mcl.resets for b in m.brains)
         glances = sum(b.localiser.glancer.glances for b in m.brains if b.localiser.glancer is not None)
     finally:
@@ -112,7 +117,8 @@ def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool
     recov = [(announced, (done - t0) if done is not None and not math.isnan(done) else
               (math.inf if done is None else math.nan)) for t0, _, announced, done in moves if t0 < end - 5.0]
     return {"rows": np.array(rows).reshape(-1, 4), "recoveries": recov, "plot": np.array(plot).reshape(-1, 5),
-            "loc_ms": 1000 * loc_s / max(loc_frames, 1), "ball_ms": 1000 * ball_s / max(loc_frames, 1),
+            "loc_ms": 1000 * loc_cpu / max(loc_frames, 1), "loc_wall_ms": 1000 * loc_s / max(loc_frames, 1),
+            "convert_ms": 1000 * convert_cpu / max(ball_frames, 1), "ball_ms": 1000 * ball_cpu / max(ball_frames, 1),
             "resets": resets, "glances": glances}
 
 
@@ -171,8 +177,12 @@ def run(args: argparse.Namespace) -> int:
             print(f"  back within {WITHIN_M} m after a {label}: no moves (longer matches or --kidnap-every)")
     loc_ms = [r["loc_ms"] for r in per_match]
     ball_ms = [r["ball_ms"] for r in per_match]
-    print(f"  cost per robot per camera frame: landmarks + filter {_ci(loc_ms)} ms; ball detector in the "
-          f"same run {_ci(ball_ms)} ms (wall clock on this machine; shared CPUs slow both alike)")
+    convert_ms = [r["convert_ms"] for r in per_match]
+    total_ms = [a + b for a, b in zip(loc_ms, convert_ms)]
+    print(f"  cost per robot per camera frame, CPU (process_time): landmarks + filter {_ci(loc_ms)} ms, "
+          f"+ the frame's YUV conversion (shared with the ball) {_ci(convert_ms)} ms = {_ci(total_ms)} ms; "
+          f"ball detector in the same run {_ci(ball_ms)} ms; landmarks + filter wall "
+          f"{_ci([r['loc_wall_ms'] for r in per_match])} ms")
     print()
     placed = recovery[True]
     targets = [
@@ -182,7 +192,8 @@ def run(args: argparse.Namespace) -> int:
         (f">= {TARGETS['within']:.0%} within {WITHIN_M} m and {WITHIN_DEG:g}°", within.mean() >= TARGETS["within"]),
         (f"back within {WITHIN_M} m <= {TARGETS['recovery_s']:g} s after a referee placement",
          bool(placed) and max(placed) <= TARGETS["recovery_s"]),
-        (f"<= {TARGETS['cost_ms']} ms per robot per frame", float(np.mean(loc_ms)) <= TARGETS["cost_ms"]),
+        (f"<= {TARGETS['cost_ms']} ms CPU per robot per frame (landmarks, filter, conversion)",
+         float(np.mean(total_ms)) <= TARGETS["cost_ms"]),
     ]
     print("Targets (issue 14):")
     for text, ok in targets:

@@ -53,3 +53,26 @@ def test_the_shipped_tables_load_and_differ_by_camera_model():
     assert ers7.ball.any() and ideal.ball.any() and ers7 != ideal
     with pytest.raises(ValueError, match="camera model"):
         default_table("nope")
+
+
+def test_shared_yuv_cells_give_the_same_masks_as_converting_each_time():
+    """The brain converts a frame once (`yuv_cells`) for the ball's and the landmarks' tables."""
+    from perception.colour_table import default_table, yuv_cells
+    from perception.landmark_colours import default_landmark_colours
+
+    rng = np.random.default_rng(3)
+    # Random pixels: some fall in every class (checked below), most in none.
+    rgb = rng.integers(0, 256, (64, 64, 3), dtype=np.uint8)
+    ball, marks = default_table("ers7"), default_landmark_colours("ers7")
+    cells = yuv_cells(rgb, ball.bits)
+    # The reference: the dense cell index of `_cell_index`, looked up in the tables' own cubes.
+    from perception.colour_table import _cell_index
+
+    dense = _cell_index(rgb, 8 - ball.bits, ball.bits)
+    assert np.array_equal(ball.classify_cells(cells), np.where(ball.ball.ravel()[dense], 255, 0))
+    assert np.array_equal(marks.classify_cells(cells), marks._lut[dense])
+    assert np.array_equal(ball.classify(rgb), ball.classify_cells(cells))
+    assert (ball.classify_cells(cells) > 0).sum() > 10
+    assert set(np.unique(marks.classify_cells(cells))) == {0, 1, 2, 3}
+    with pytest.raises(ValueError, match="4 bits"):
+        ball.classify_cells(yuv_cells(rgb, 4))
