@@ -215,7 +215,7 @@ class LandmarkDetector:
 
     def _rows(self, camera: Pose, height: int) -> tuple[int, int]:
         """The rows [v0, v1) whose middle-column ray looks between the elevation limits."""
-        c, k = self.config, self.intrinsics
+        k = self.intrinsics
         r = camera.rotation
         t = self._row_t.get(height)
         if t is None:

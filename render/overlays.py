@@ -1,6 +1,6 @@
 """Drawing on rendered frames: where world points fall in a fixed camera's image, and the
-overlays a match video shows (robot labels and roles, targets, the ball ring, the scoreboard, a
-robot's head-camera inset). Used by `render.video`; see its docstring for what each overlay means.
+overlays a match video shows (robot labels and roles, targets, each robot's estimated pose beside
+its true one, the ball ring, the scoreboard, a robot's head-camera inset). Used by `render.video`; see its docstring for what each overlay means.
 """
 
 from __future__ import annotations
@@ -23,6 +23,8 @@ _MARGIN = 6  # Pixels between an overlay box and the frame's edge.
 _FONT = cv2.FONT_HERSHEY_SIMPLEX
 _WHITE, _BLACK, _PANEL = (255, 255, 255), (0, 0, 0), (25, 25, 25)
 _DETECTION_GREEN = (0, 255, 0)
+_POSE_ARROW = 0.2  # Metres: length of a pose's heading arrow on the carpet.
+_POSE_MARK_R = 0.06  # Metres: radius of the ring at a robot's estimated position.
 
 
 # --- Projection ---------------------------------------------------------------------------------
@@ -151,6 +153,32 @@ def draw_target(image: np.ndarray, view: CameraView, pose: np.ndarray, target: n
     cv2.drawMarker(image, target_px, colour, cv2.MARKER_TILTED_CROSS, 9, 2, cv2.LINE_AA)
 
 
+def draw_pose_estimate(image: np.ndarray, view: CameraView, true_pose: np.ndarray, estimate: np.ndarray,
+                       colour) -> None:
+    """What a robot believes of its own pose beside the truth, on the carpet: a ring with a heading
+    arrow at the estimate (in `colour`), a thin white arrow for the true heading at the true position,
+    and a line joining the two positions (its length is the position error). Nothing when the
+    estimate is unknown (NaN)."""
+    if not (np.all(np.isfinite(estimate[:3])) and np.all(np.isfinite(true_pose[:3]))):
+        return
+    ex, ey, eh = (float(v) for v in estimate[:3])
+    tx, ty, th = (float(v) for v in true_pose[:3])
+    points = np.array([(ex, ey, 0.0), (ex + _POSE_ARROW * math.cos(eh), ey + _POSE_ARROW * math.sin(eh), 0.0),
+                       (tx, ty, 0.0), (tx + _POSE_ARROW * math.cos(th), ty + _POSE_ARROW * math.sin(th), 0.0),
+                       (ex + _POSE_MARK_R, ey, 0.0)])
+    est_px, est_tip, true_px, true_tip, rim = (_point(q) for q in view.project(points))
+    if true_px is not None and true_tip is not None:
+        cv2.arrowedLine(image, true_px, true_tip, _WHITE, 1, cv2.LINE_AA, tipLength=0.3)
+    if est_px is None:
+        return
+    if true_px is not None:
+        cv2.line(image, true_px, est_px, colour, 1, cv2.LINE_AA)
+    radius = max(3, int(round(math.hypot(rim[0] - est_px[0], rim[1] - est_px[1])))) if rim is not None else 3
+    cv2.circle(image, est_px, radius, colour, 2, cv2.LINE_AA)
+    if est_tip is not None:
+        cv2.arrowedLine(image, est_px, est_tip, colour, 2, cv2.LINE_AA, tipLength=0.3)
+
+
 def draw_robot_label(image: np.ndarray, view: CameraView, name: str, pose: np.ndarray, role: int) -> None:
     """"blue/2 STR" above the robot: the text in its role's colour, a strip of its team's colour on the left."""
     p = _point(view.project((float(pose[0]), float(pose[1]), _LABEL_Z)))
@@ -209,6 +237,11 @@ def draw_overlays(image: np.ndarray, view: CameraView, trace: dict[str, np.ndarr
     poses, roles, targets = trace["poses"][k], trace["roles"][k], trace["targets"][k]
     for i in range(len(names)):
         draw_target(image, view, poses[i], targets[i], replay.ROLE_COLOURS.get(int(roles[i]), _WHITE))
+    estimates = trace.get("pose_estimates")
+    if estimates is not None and len(estimates) > k:
+        for i, name in enumerate(names):
+            draw_pose_estimate(image, view, poses[i], estimates[k][i],
+                               replay.TEAM_COLOURS.get(name.split("/")[0], _WHITE))
     draw_ball(image, view, trace["ball"][k])
     for i, name in enumerate(names):
         draw_robot_label(image, view, name, poses[i], roles[i])

@@ -10,6 +10,9 @@ OpenCV then draws the overlays:
   first decision), in the role's colour, above its trunk;
 - its target pose (a cross on the carpet, a line from the robot to it and an
   arrow for the heading), when its role has one;
+- each robot's own estimate of its pose beside the true one (`pose_estimates`
+  of the trace): a ring and heading arrow in its team's colour at the
+  estimate, a thin white arrow for the true heading, a line joining the two;
 - a ring around the ball, the score and the game clock (a "GOAL" banner for
   two seconds after each goal);
 - with `head="blue/2"`, that robot's head-camera view in the top-right corner,

@@ -173,3 +173,32 @@ def test_trace_hz_from_the_file_wins(tmp_path):
     file.write_text("[match]\nseed = 2\n")
     assert not cli._trace_hz_in_file(argparse.Namespace(config=str(file)))
     assert not cli._trace_hz_in_file(argparse.Namespace(config=None))
+
+
+def test_the_estimated_pose_is_drawn_beside_the_true_one():
+    """A robot's own estimate (the trace's `pose_estimates`) gets a ring in its team's colour where
+    it believes it stands, joined to its true position; an unknown estimate draws nothing."""
+    from render.overlays import CameraView, draw_overlays
+    from render.replay import TEAM_COLOURS
+
+    view = CameraView(np.array([0.0, 0.0, 10.0]), np.eye(3), 90.0, 400, 200)  # f = 100 px, 0.1 m = 1 px.
+    trace = {"robots": np.array(["blue/2"]), "poses": np.array([[[0.0, 0.0, 0.0]]]),
+             "roles": np.zeros((1, 1)), "targets": np.full((1, 1, 3), np.nan), "ball": np.array([[9.0, 9.0, 0.0]]),
+             "t": np.zeros(1), "score": np.zeros((1, 2)), "pose_estimates": np.array([[[3.0, -1.0, math.pi / 2]]])}
+    image = np.zeros((200, 400, 3), np.uint8)
+    draw_overlays(image, view, trace, 0)
+    blue = np.all(image == TEAM_COLOURS["blue"], axis=2)
+    est_u, est_v = view.project([3.0, -1.0, 0.0])
+    rows, cols = np.nonzero(blue)
+    assert len(rows) > 20
+    # The ring sits at the estimate, not at the true pose (0, 0) -> pixel (199.5, 99.5).
+    near = np.hypot(cols - est_u, rows - est_v) <= 8
+    assert near.sum() >= 10
+    # The line to the true position (drawn anti-aliased): lit pixels halfway between the two, below
+    # the robot's label.
+    mid_u, mid_v = (int(round(c)) for c in view.project([1.5, -0.5, 0.0]))
+    assert image[mid_v - 2:mid_v + 3, mid_u - 2:mid_u + 3].max() > 60
+    unknown = dict(trace, pose_estimates=np.full((1, 1, 3), np.nan))
+    image2 = np.zeros((200, 400, 3), np.uint8)
+    draw_overlays(image2, view, unknown, 0)
+    assert not np.any(np.all(image2 == TEAM_COLOURS["blue"], axis=2)[60:140, 200:300])
