@@ -208,15 +208,25 @@ def table_path(camera_model: str) -> pathlib.Path:
     return TABLES_DIR / f"ball-{camera_model}.npz"
 
 
-_DEFAULTS: dict[str, ColourTable] = {}
+_SHIPPED: dict[str, object] = {}
+
+
+def load_shipped(path: pathlib.Path, load, what: str, rebuild: str):
+    """A shipped table file (`TABLES_DIR`), loaded once by `load(path)` and shared: read-only.
+
+    The one cache of the ball's table (`default_table`) and the landmarks' tables
+    (`perception.landmark_colours.default_landmark_colours`). A missing file raises ValueError naming
+    `what` is missing, the path, and the command that makes it (`rebuild`)."""
+    key = str(path)
+    if key not in _SHIPPED:
+        if not path.exists():
+            raise ValueError(f"no {what} ({path}); run `{rebuild}`")
+        _SHIPPED[key] = load(path)
+    return _SHIPPED[key]
 
 
 def default_table(camera_model: str = "ers7") -> ColourTable:
     """The shipped table calibrated on frames of `camera_model` (loaded once, shared: read-only)."""
-    if camera_model not in _DEFAULTS:
-        path = table_path(camera_model)
-        if not path.exists():
-            raise ValueError(f"no default colour table for camera model {camera_model!r} ({path}); "
-                             f"run `switchsim calibrate --camera-model {camera_model} --out {path}`")
-        _DEFAULTS[camera_model] = ColourTable.load(path)
-    return _DEFAULTS[camera_model]
+    path = table_path(camera_model)
+    return load_shipped(path, ColourTable.load, f"default colour table for camera model {camera_model!r}",
+                        f"switchsim calibrate --camera-model {camera_model} --out {path}")

@@ -25,7 +25,7 @@ import pathlib
 
 import numpy as np
 
-from perception.colour_table import TABLES_DIR, ColourTable, TableRule, YuvCells, _cell_index, packed_lut, yuv_cells
+from perception.colour_table import TABLES_DIR, ColourTable, TableRule, YuvCells, _cell_index, load_shipped, packed_lut, yuv_cells
 
 CLASSES = ("beacon_pink", "goal_sky_blue", "goal_yellow")  # Class k is label k + 1 in `classify`.
 PINK, SKY_BLUE, YELLOW = 1, 2, 3  # Label values.
@@ -125,15 +125,8 @@ def landmark_table_path(camera_model: str) -> pathlib.Path:
     return TABLES_DIR / f"landmarks-{camera_model}.npz"
 
 
-_DEFAULTS: dict[str, LandmarkColours] = {}
-
-
 def default_landmark_colours(camera_model: str = "ers7") -> LandmarkColours:
     """The shipped tables calibrated on frames of `camera_model` (loaded once, shared: read-only)."""
-    if camera_model not in _DEFAULTS:
-        path = landmark_table_path(camera_model)
-        if not path.exists():
-            raise ValueError(f"no landmark colour tables for camera model {camera_model!r} ({path}); run "
-                             f"`switchsim calibrate --target landmarks --camera-model {camera_model} --out {path}`")
-        _DEFAULTS[camera_model] = LandmarkColours.load(path)
-    return _DEFAULTS[camera_model]
+    path = landmark_table_path(camera_model)
+    return load_shipped(path, LandmarkColours.load, f"landmark colour tables for camera model {camera_model!r}",
+                        f"switchsim calibrate --target landmarks --camera-model {camera_model} --out {path}")

@@ -76,3 +76,15 @@ def test_shared_yuv_cells_give_the_same_masks_as_converting_each_time():
     assert set(np.unique(marks.classify_cells(cells))) == {0, 1, 2, 3}
     with pytest.raises(ValueError, match="4 bits"):
         ball.classify_cells(yuv_cells(rgb, 4))
+
+
+def test_shipped_tables_share_one_cache_and_name_a_missing_file(tmp_path):
+    from perception.colour_table import load_shipped
+    from perception.landmark_colours import default_landmark_colours
+
+    assert default_table("ers7") is default_table("ers7")
+    assert default_landmark_colours("ers7") is default_landmark_colours("ers7")
+    with pytest.raises(ValueError, match="no thing .*missing.npz.*make it"):
+        load_shipped(tmp_path / "missing.npz", ColourTable.load, "thing", "make it")
+    with pytest.raises(ValueError, match="camera model 'nope'"):
+        default_landmark_colours("nope")
