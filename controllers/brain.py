@@ -126,8 +126,9 @@ class Brain:
             dims, role_skills_lib.ROLE_SKILLS if skill_registry is None else skill_registry)
         self.last_detection = None
         self.detect_seconds = 0.0  # Wall time in the detector, for the match's stage timings.
-        # CPU time (`time.process_time`) converting frames to YUV cells (once a frame, for both the ball's
-        # and the landmarks' colour tables) and in the ball detector: the localisation bench's cost row.
+        # CPU time of the brain's thread (`time.thread_time`: the head cameras render on another one)
+        # converting frames to YUV cells (once a frame, for the ball's and the landmarks' colour tables)
+        # and in the ball detector: the localisation bench's cost row.
         self.convert_cpu = 0.0
         self.detect_cpu = 0.0
         self.frames_converted = 0
@@ -308,10 +309,10 @@ class Brain:
         """A camera frame's YUV cells, converted once for the ball's and the landmarks' tables (or None)."""
         if self.perception != "camera" or frame is None or self.detector.table is None:
             return None
-        t0, c0 = time.perf_counter(), time.process_time()
+        t0, c0 = time.perf_counter(), time.thread_time()
         cells = yuv_cells(frame.image, self.detector.table.bits)
         self.frames_converted += 1
-        self.convert_cpu += time.process_time() - c0
+        self.convert_cpu += time.thread_time() - c0
         self.detect_seconds += time.perf_counter() - t0  # The ball's stage did this conversion before.
         return cells
 
@@ -320,9 +321,9 @@ class Brain:
             frame = obs.frame
             if frame is None:
                 return self._belief
-            t0, c0 = time.perf_counter(), time.process_time()
+            t0, c0 = time.perf_counter(), time.thread_time()
             detection = self.detector.detect(frame.image, cells)
-            self.detect_cpu += time.process_time() - c0
+            self.detect_cpu += time.thread_time() - c0
             self.detect_seconds += time.perf_counter() - t0
             self.last_detection = detection
             # The head's pose when the image was taken, not now: the frame may arrive late.

@@ -65,7 +65,7 @@ class SelfLocaliser:
         self.estimate: PoseEstimate = self.mcl.estimate()
         self.last_percepts: list = []
         self.seconds = 0.0  # Wall time in detection and the filter.
-        self.cpu_seconds = 0.0  # CPU time (`time.process_time`) in them: the benchmark's cost per frame.
+        self.cpu_seconds = 0.0  # CPU time of this thread (`time.thread_time`) in them: the benchmark's cost per frame.
         self.frames = 0
         self._last_t: float | None = None
         self._v_start = np.zeros(3)
@@ -83,7 +83,7 @@ class SelfLocaliser:
 
         `cells`: the frame already converted for the colour tables (`perception.colour_table.yuv_cells`,
         shared with the ball detector), or None to convert it here."""
-        t0, c0 = time.perf_counter(), time.process_time()
+        t0, c0 = time.perf_counter(), time.thread_time()
         t = obs.t
         if obs.placed is not None:
             self.mcl.reset(obs.placed)
@@ -113,7 +113,7 @@ class SelfLocaliser:
         obs.pose = est.pose
         if frame is not None and frame.pose is None:
             frame.pose = _undo(est.pose, since)
-        self.cpu_seconds += time.process_time() - c0
+        self.cpu_seconds += time.thread_time() - c0
         self.seconds += time.perf_counter() - t0
         return est.std_xy, est.std_theta
 

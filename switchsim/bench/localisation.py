@@ -14,8 +14,9 @@ penalty positions) and unannounced (a kidnap: a scenario's `kidnap`, found
 only by sensor resetting). The recovery time is the game time from the move
 until the position error is back within 0.3 m (censored at the next move).
 
-Cost: CPU seconds (`time.process_time`: a shared machine's waits for a core
-left out) in landmark detection + the particle filter per robot per camera
+Cost: CPU seconds of the brain's thread (`time.thread_time`: a shared
+machine's waits for a core left out, and so is the head cameras' render
+thread, which `time.process_time` would count) in landmark detection + the particle filter per robot per camera
 frame, the frame's YUV conversion (done once, shared with the ball detector)
 beside it, and the ball detector's own per frame in the same run; the wall
 time too. The target is checked on landmarks + filter + the whole conversion.
@@ -179,7 +180,7 @@ def run(args: argparse.Namespace) -> int:
     ball_ms = [r["ball_ms"] for r in per_match]
     convert_ms = [r["convert_ms"] for r in per_match]
     total_ms = [a + b for a, b in zip(loc_ms, convert_ms)]
-    print(f"  cost per robot per camera frame, CPU (process_time): landmarks + filter {_ci(loc_ms)} ms, "
+    print(f"  cost per robot per camera frame, CPU (thread_time): landmarks + filter {_ci(loc_ms)} ms, "
           f"+ the frame's YUV conversion (shared with the ball) {_ci(convert_ms)} ms = {_ci(total_ms)} ms; "
           f"ball detector in the same run {_ci(ball_ms)} ms; landmarks + filter wall "
           f"{_ci([r['loc_wall_ms'] for r in per_match])} ms")
