@@ -293,6 +293,11 @@ class Brain:
             if landmark is not None:
                 return self.head_tracker.step(obs.pose, landmark)
             return self.head_tracker.step(obs.pose, (ball[0], ball[1], BALL_RADIUS))
+        # Searching, the head looks low; a robot unsure of itself glances at a landmark now and then.
+        landmark = self.localiser.glance(obs.t, obs.pose) if self.localiser is not None else None
+        if landmark is not None:
+            self.head_tracker.set_trunk(obs.trunk_height, obs.trunk_roll, obs.trunk_pitch)
+            return self.head_tracker.step(obs.pose, landmark)
         elapsed = self._search_s
         self._search_s += self._think_dt
         for seconds, tilt in self._glances:

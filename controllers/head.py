@@ -104,15 +104,20 @@ class LandmarkGlance:
     """Active vision for self-localisation: when to look at a landmark instead of the ball.
 
     While the pose estimate is uncertain (position std above `std_xy` or heading std above
-    `std_theta`) and the ball is being tracked, the head glances at the landmark nearest the
+    `std_theta`), or the filter's evidence (how well the cloud explains the landmarks seen,
+    `localisation.mcl`) is below `lost_evidence` (a robot carried away is sure and wrong: its std
+    stays small), the head glances at the landmark nearest the
     robot's heading that the pan can reach for `glance_s`, sweeping `sweep` radians either side
     of it (the estimate that picked it may be wrong by that much), then goes back to the ball for
-    at least `interval_s` before the next glance. With no ball to
-    track the head scans (`HeadScan`) and sees landmarks on its way anyway.
+    at least `interval_s` before the next glance. The brain asks for glances while it tracks the
+    ball and while it searches for it: the search's scan looks low, at the carpet, and in a match
+    (seed 1) showed a landmark in only 7-14 % of frames to a robot that had lost itself.
 
     Args:
       landmarks: [(x, y, z)] points to look at, team frame (a beacon's bands, a post's middle).
       std_xy, std_theta: the uncertainty that calls for a glance, metres and radians.
+      lost_evidence: an evidence below this calls for a glance too (the filter's sensor resetting
+        starts at 0.15; in a match a localised robot's evidence runs 0.25-0.8).
       glance_s: seconds of one glance.
       interval_s: least seconds from the start of one glance to the start of the next.
       max_pan: radians: only landmarks within this of the heading (the head pan's reach).
@@ -120,11 +125,12 @@ class LandmarkGlance:
     """
 
     def __init__(self, landmarks, std_xy: float = 0.15, std_theta: float = 0.15, glance_s: float = 0.8,
-                 interval_s: float = 2.0, max_pan: float = math.radians(85.0), sweep: float = 0.35):
+                 interval_s: float = 2.0, max_pan: float = math.radians(85.0), sweep: float = 0.35,
+                 lost_evidence: float = 0.2):
         if not (glance_s > 0 and interval_s >= glance_s):
             raise ValueError(f"need 0 < glance_s <= interval_s, got {glance_s!r}, {interval_s!r}")
         self.landmarks = [tuple(float(v) for v in p) for p in landmarks]
-        self.std_xy, self.std_theta = std_xy, std_theta
+        self.std_xy, self.std_theta, self.lost_evidence = std_xy, std_theta, lost_evidence
         self.glance_s, self.interval_s, self.max_pan, self.sweep = glance_s, interval_s, max_pan, sweep
         self._start = -math.inf
         self._until = -math.inf
@@ -135,11 +141,13 @@ class LandmarkGlance:
     def reset(self) -> None:
         self._until, self._next, self._target = -math.inf, -math.inf, None
 
-    def target(self, t: float, pose, std_xy: float, std_theta: float) -> tuple[float, float, float] | None:
+    def target(self, t: float, pose, std_xy: float, std_theta: float,
+               evidence: float = 1.0) -> tuple[float, float, float] | None:
         """The landmark to look at now, or None (look at the ball)."""
         if t < self._until:
             return self._swept(t, pose)
-        if t < self._next or (std_xy <= self.std_xy and std_theta <= self.std_theta):
+        sure = std_xy <= self.std_xy and std_theta <= self.std_theta and evidence >= self.lost_evidence
+        if t < self._next or sure:
             return None
         best, best_turn = None, math.inf
         for point in self.landmarks:

@@ -125,7 +125,7 @@ class SelfLocaliser:
         """A landmark to look at now instead of the ball (active vision), or None."""
         if self.glancer is None:
             return None
-        return self.glancer.target(t, pose, self.estimate.std_xy, self.estimate.std_theta)
+        return self.glancer.target(t, pose, self.estimate.std_xy, self.estimate.std_theta, self.mcl.evidence)
 
 
 def _undo(pose, delta) -> tuple[float, float, float]:

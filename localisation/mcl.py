@@ -61,7 +61,11 @@ class MCLConfig:
       outlier: the likelihood floor of one percept (a false or misread landmark).
       reset_threshold: sensor resetting starts when the running evidence falls below this.
       evidence_rate: weight of a new frame in the running evidence.
-      reset_min_percepts: least landmarks in one frame to reset from.
+      reset_min_percepts: least landmarks in one frame to reset from...
+      reset_from_ranged: ...or one landmark with a distance (a ring of poses, each facing it at the
+        seen bearing; the next landmark seen picks the right part). A kidnapped robot that watches
+        the ball or scans seldom has two landmarks in one frame: in a match (seed 0) the two-landmark
+        rule took 4-6 s to recover from a kidnap.
       cluster_xy, cluster_theta: the estimate is the weighted mean of the particles within these
         of the heaviest cell of a coarse grid (one mode of a cloud that may have several), m and rad.
       resample_below: resample when the effective sample size is below this share of the particles.
@@ -80,6 +84,7 @@ class MCLConfig:
     reset_threshold: float = 0.15
     evidence_rate: float = 0.15
     reset_min_percepts: int = 2
+    reset_from_ranged: bool = True
     cluster_xy: float = 0.5
     cluster_theta: float = 0.6
     resample_below: float = 0.5
@@ -264,8 +269,11 @@ class MonteCarloLocaliser:
         self.weights = w
         share = max(0.0, 1.0 - self.evidence / c.reset_threshold)
         # One landmark alone only says "somewhere on a ring": reset from two or more, which the
-        # new poses must all agree with (they are weighed by every percept of the frame).
-        k = int(round(share * c.particles)) if used >= c.reset_min_percepts else 0
+        # new poses must all agree with (they are weighed by every percept of the frame), or from
+        # one with a distance (`reset_from_ranged`): the ring, narrowed by the next landmark seen.
+        enough = used >= c.reset_min_percepts or (
+            c.reset_from_ranged and any(q.distance is not None and q.name in self.landmarks for q in percepts))
+        k = int(round(share * c.particles)) if enough else 0
         if k > 0:
             self._sensor_reset(k, percepts, since)
         elif 1.0 / float(np.dot(w, w)) < c.resample_below * c.particles:

@@ -167,3 +167,30 @@ def test_a_kidnap_is_a_placement_the_robot_is_not_told_of():
     later = [(i, placed) for t, i, placed in told if t > 0.0]
     assert [i for i, _ in later] == [2]  # blue/3's placement was told; blue/2's kidnap was not.
     assert later[0][1] == pytest.approx((-1.0, -1.0, 0.5))
+
+
+def test_one_landmark_a_frame_with_a_distance_is_enough_to_recover_from_a_kidnap():
+    """A narrow view (one landmark at a time, seldom two): resetting from a single ranged landmark
+    brings a robot carried 2.2 m back to within 0.6 m in 150 periods (the rest is slow: the particles
+    on the ring narrow only by the motion noise of a robot turning on the spot); requiring two
+    landmarks in one frame leaves it more than 1 m off."""
+    def run(config):
+        rng = np.random.default_rng(7)
+        mcl = MonteCarloLocaliser(LANDMARKS, config, np.random.default_rng(8), start=(1.0, 0.5, 0.0))
+        kidnapped = (-1.2, 0.9, -2.5)
+        pose = list(kidnapped)
+        singles = 0
+        for _ in range(150):
+            pose[2] = (pose[2] + 0.06 + math.pi) % (2 * math.pi) - math.pi
+            mcl.predict((0.0, 0.0, 0.06))
+            seen = _percepts(pose, rng, fov=0.12)
+            singles += len(seen) == 1
+            if seen:
+                mcl.update(seen)
+        return _error(mcl, tuple(pose)), mcl.resets, singles
+
+    (dxy, dth), resets, singles = run(MCLConfig())
+    assert singles > 20 and resets > 0
+    assert dxy < 0.6 and dth < math.radians(15), (dxy, math.degrees(dth))
+    (dxy_two, _), _, _ = run(MCLConfig(reset_from_ranged=False))
+    assert dxy_two > 1.0
