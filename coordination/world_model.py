@@ -89,6 +89,20 @@ def fuse_ball(estimates: Iterable[tuple[Point, float, float]], timeout: float, t
     return SharedBall((swx / sw, swy / sw), youngest, 1.0 - miss, n)
 
 
+# Metres: a teammate's ball whose field position is this unsure from the sender's own pose error
+# counts half (issue 14's "within 0.3 m" of a localised robot).
+POSE_TRUST_M = 0.3
+
+
+def pose_trust(message: CoordinationMessage) -> float:
+    """How much a teammate's ball counts, in (0, 1], from the self-localisation uncertainty it sent
+    (message v3 `pose_std`, `heading_std`; 0 when not given): its position std and its heading std
+    times its distance to the ball put the ball's field position off by about that much."""
+    distance = message.ball_distance if math.isfinite(message.ball_distance) else 0.0  # inf: unknown.
+    spread = math.hypot(message.pose_std, message.heading_std * distance)
+    return 1.0 / (1.0 + (spread / POSE_TRUST_M) ** 2)
+
+
 @dataclasses.dataclass(slots=True)
 class _Heard:
     message: CoordinationMessage
@@ -331,7 +345,7 @@ class WorldModel:
             if (refuted is not None and now - age <= refuted[0]
                     and math.hypot(m.ball[0] - refuted[1][0], m.ball[1] - refuted[1][1]) <= cfg.fusion_gate):
                 continue  # Seen there before this robot saw it was not there.
-            estimates.append((m.ball, age, m.ball_confidence))
+            estimates.append((m.ball, age, m.ball_confidence * pose_trust(m)))
         return fuse_ball(estimates, cfg.ball_seen_timeout, cfg.ball_age_tau, cfg.fusion_gate)
 
     # --- decisions -------------------------------------------------------------------------------
