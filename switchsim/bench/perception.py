@@ -20,6 +20,15 @@ limit in `controllers.skills`; trunk roll and pitch rates Gaussian with
 `controllers.gait`). The rendered picture is the capture instant's (the blur
 is the camera model's), the head joints are read at that instant.
 
+Then match frames (`--match-seconds`, 0 to leave out): every robot's frames of
+a short seeded camera match, one match per camera model, as its brains got
+them, with the capture instant's truth (`switchsim.bench.perception_match`):
+detection where the ball lies wholly in the picture and unhidden, false
+positives where it lies wholly outside it, and misplaced detections (a
+detection not on the ball's true disc) in any frame. These are what a match
+shows the detector and the placements above do not: robots close up, goals
+and beacons from anywhere, a ball under the chin or pressed on the lens.
+
 Last, a micro-benchmark of the camera model alone: milliseconds per frame,
 median over `--cost-repeats` applications to frames of the run, for a still
 camera and for smears of 1, 3 and 6 pixels, interleaved.
@@ -70,6 +79,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--motion", type=arg_types.choice_list(MOTIONS), default="still,moving", metavar="LIST",
                         help="comma-separated motions: still (no blur) and/or moving (head and trunk turning "
                              "during the exposure; the same placements) (default still,moving)")
+    parser.add_argument("--match-seconds", type=arg_types.non_negative_float, default=20.0,
+                        help="game seconds of the seeded camera match whose frames are scored too, one match "
+                             "per camera model (0: none; default 20)")
+    parser.add_argument("--match-seed", type=arg_types.seed, default=None,
+                        help="seed of that match (default: --seed)")
     parser.add_argument("--cost-repeats", type=arg_types.positive_int, default=300,
                         help="applications per smear length in the camera model's micro-benchmark (default 300)")
 
@@ -108,6 +122,8 @@ def run(args: argparse.Namespace) -> int:
           f"exact; with ers7, the head joints read through the encoder noise of switchsim.body_sensors")
     for motion in args.motion:
         _print_motion(motion, models, results)
+    if args.match_seconds > 0:
+        _print_match(models, args)
     if "ers7" in models:
         print()
         _print_cost(samples, args.cost_repeats)
@@ -160,6 +176,28 @@ def _print_motion(motion: str, models, results) -> None:
         print(f"[{motion} {name}] detector: {r['detect_s'] / r['frames'] * 1e3:.3f} ms a frame; render: "
               f"{r['render_s'] / r['frames'] * 1e3:.3f} ms; camera model: "
               f"{r['model_s'] / r['frames'] * 1e3:.3f} ms a frame (mean over the run){blurred}")
+
+
+def _print_match(models, args) -> None:
+    """Detection, false positives and misplaced detections on the frames of a short seeded match."""
+    from switchsim.bench import perception_match as pm
+
+    seed = args.seed if args.match_seed is None else args.match_seed
+    print(f"\n== match frames: a {args.match_seconds:g}-s camera match per camera model (seed {seed}, 4 robots, "
+          f"no opponents, everything else the defaults; the two matches part ways), every robot's frames as "
+          f"its brain got them")
+    for name in models:
+        r = pm.score(name, seed, args.match_seconds, BallDetector(table=default_table(name)))
+        n2, hit2 = r["near_in_view"], r["near_hit"]
+        rate2 = hit2 / max(n2, 1)
+        fp = r["false_pos"] / max(r["out_of_view"], 1)
+        print(f"[match {name}] {r['frames']} frames: ball wholly in view and unhidden {r['in_view']} "
+              f"(detected {r['in_view_hit'] / max(r['in_view'], 1):.1%}), within 2 m {n2} (detected {rate2:.1%}, "
+              f"target >= {TARGET_DETECTION:.0%}: {_met(rate2 >= TARGET_DETECTION)}); ball wholly outside the "
+              f"picture: false positives {r['false_pos']}/{r['out_of_view']} = {fp:.2%} (target <= "
+              f"{TARGET_FALSE_POSITIVES:.0%}: {_met(fp <= TARGET_FALSE_POSITIVES)}); misplaced detections (not on "
+              f"the ball's true disc), all frames: {r['misplaced']}/{r['detections']}; ball on the lens (camera "
+              f"within {pm.LENS_M * 100:.0f} cm of its surface): {r['lens']} frames, {r['lens_hit']} with a detection")
 
 
 def _met(ok: bool) -> str:

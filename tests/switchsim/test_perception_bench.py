@@ -12,7 +12,7 @@ def _args(**kw):
 
 
 def test_moving_trials_blur_the_same_placements_and_print_every_verdict(capsys):
-    assert perception.run(_args(samples=6, cost_repeats=2)) == 0
+    assert perception.run(_args(samples=6, cost_repeats=2, match_seconds=0.5)) == 0
     out = capsys.readouterr().out
     for motion in ("still", "moving"):
         for model in ("ideal", "ers7"):
@@ -22,11 +22,14 @@ def test_moving_trials_blur_the_same_placements_and_print_every_verdict(capsys):
     still = [line for line in out.splitlines() if line.startswith("[still ers7] detector")]
     assert "smear p50" in moving[0] and "smear" not in still[0]  # Only the moving trials blur.
     assert "camera model alone (ers7), wall ms a frame" in out and "CPU ms a frame" in out
+    for model in ("ideal", "ers7"):  # The match frames' row, each camera model's own match.
+        line = next(line for line in out.splitlines() if line.startswith(f"[match {model}] "))
+        assert "false positives" in line and "misplaced detections" in line
 
 
 def test_moving_trials_keep_the_placements_of_the_still_ones(capsys):
     """Under `ideal` nothing blurs, so with the same placements the still and moving tables agree."""
-    perception.run(_args(samples=6, camera_models="ideal"))
+    perception.run(_args(samples=6, camera_models="ideal", match_seconds=0))
     out = capsys.readouterr().out.split("== moving")
     assert len(out) == 2
     def table(text):
