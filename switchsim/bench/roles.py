@@ -44,6 +44,7 @@ import sys
 from typing import Any, Mapping, Sequence
 
 from switchsim import arg_types
+from switchsim.config import CAMERA_MODELS
 from switchsim.bench.roles_figures import (HANDOVER_TARGET_S, RESTART_S, TEAM, _field_players,  # noqa: F401 - re-exported
                                            aggregate, format_table, format_targets, held_figures,
                                            open_play_figures, role_changes, targets, write_csv, write_plot,
@@ -104,6 +105,7 @@ class Job:
     minutes: float
     window: float = WINDOW_S
     options: tuple[tuple[str, Any], ...] = ()  # Extra [coordination] settings (a --sweep point).
+    camera_model: str = "ers7"  # [match] camera_model (camera perception only; docs/camera_model.md).
 
     def label(self) -> str:
         return f"{self.kind} {self.variant} {self.perception} {self.radio} seed {self.seed}"
@@ -115,7 +117,8 @@ def build_config(job: Job, variants: Mapping[str, tuple[str, Mapping[str, Any]]]
 
     strategy, options = variants[job.variant.split(" ")[0]]
     options = {**options, **dict(job.options)}
-    match = {"perception": job.perception, "seed": job.seed, "coordination": strategy, "team_size": 4}
+    match = {"perception": job.perception, "seed": job.seed, "coordination": strategy, "team_size": 4,
+             "camera_model": job.camera_model}
     if job.kind == "held":
         match.update(minutes=job.window * len(PLACEMENTS) / 60.0, stuck_ball_s=0.0)
     else:
@@ -192,6 +195,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"radios (default all: {' '.join(RADIOS)})")
     parser.add_argument("--kinds", nargs="+", default=["open", "held"], choices=["open", "held"],
                         help="open play, held robots, or both (default both)")
+    parser.add_argument("--camera-model", choices=CAMERA_MODELS, default="ers7",
+                        help="the head camera of camera-perception matches: ers7 (the modelled ERS-7 camera) "
+                             "or ideal (the render as it is) (default ers7; docs/camera_model.md)")
     parser.add_argument("--window", type=arg_types.positive_float, default=WINDOW_S,
                         help=f"seconds between two held-robot placements (default {WINDOW_S:g})")
     parser.add_argument("--workers", type=arg_types.int_range(1, arg_types.MAX_WORKERS), default=1,
@@ -226,7 +232,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"bench roles: --sweep {key}: {e}", file=sys.stderr)
             return 2
         points = [(f" {key}={x:g}", ((key, x),)) for x in numbers]
-    jobs = [Job(kind, v + suffix, p, radio, seed, args.minutes, args.window, options)
+    jobs = [Job(kind, v + suffix, p, radio, seed, args.minutes, args.window, options, args.camera_model)
             for kind in args.kinds for p in args.perceptions for radio in args.radios
             for v in args.variants for suffix, options in points for seed in args.seeds]
     rows: list[dict[str, Any]] = []
@@ -261,7 +267,8 @@ def run(args: argparse.Namespace) -> int:
     if args.sweep:
         write_sweep_plot(out / "roles-sweep.png", lines, args.sweep[0])
     print(f"bench roles: seeds {' '.join(map(str, args.seeds))}, {args.minutes:g} min open play, "
-          f"held windows {args.window:g} s × {len(PLACEMENTS) - 1} placements, 4 robots")
+          f"held windows {args.window:g} s × {len(PLACEMENTS) - 1} placements, 4 robots, "
+          f"camera model {args.camera_model} (camera perception)")
     print(format_table(lines))
     print()
     print(format_targets(targets(lines)))
