@@ -29,9 +29,10 @@ detection not on the ball's true disc) in any frame. These are what a match
 shows the detector and the placements above do not: robots close up, goals
 and beacons from anywhere, a ball under the chin or pressed on the lens.
 
-Last, a micro-benchmark of the camera model alone: milliseconds per frame,
-median over `--cost-repeats` applications to frames of the run, for a still
-camera and for smears of 1, 3 and 6 pixels, interleaved.
+Last, a micro-benchmark of the camera model alone: CPU milliseconds per
+frame (`time.process_time`), median over `--cost-repeats` applications to
+frames of the run, for a still camera, smears of 1, 3 and 6 pixels and the
+moving trials' own camera spins, interleaved.
 """
 
 from __future__ import annotations
@@ -126,7 +127,8 @@ def run(args: argparse.Namespace) -> int:
         _print_match(models, args)
     if "ers7" in models:
         print()
-        _print_cost(samples, args.cost_repeats)
+        moving = results.get(("moving", "ers7"))
+        _print_cost(samples, args.cost_repeats, moving["spins"] if moving else [])
     print("(wall-clock times: measured while this machine runs nothing else gives the fairest figures)")
     return 0
 
@@ -204,30 +206,39 @@ def _met(ok: bool) -> str:
     return "met" if ok else "NOT met"
 
 
-def _print_cost(samples: list[np.ndarray], repeats: int) -> None:
-    """The camera model's cost alone: median ms per frame over `repeats` applications per smear, interleaved.
+def _print_cost(samples: list[np.ndarray], repeats: int, spins: list[np.ndarray]) -> None:
+    """The camera model's cost alone: median ms per frame over `repeats` applications per case, interleaved.
 
-    Two clocks: wall time, and the thread's CPU time (`time.thread_time`), which leaves out the time
-    the thread waited for a core: on a shared machine the second is nearer what a quiet one gives."""
+    Cases: a still camera, smears of `COST_SMEARS_PX`, and `moving` (the camera spins of the moving
+    trials, in turn). The clock is the process's CPU time (`time.process_time`: every thread of this
+    process, OpenCV's workers included; not the time spent waiting for a core), so a shared machine
+    inflates it far less than wall time; wall time is printed beside it."""
     if not samples:
         return
     camera = CameraModel(np.random.default_rng(0))
     f_t = camera.params.focal_px * camera.params.exposure_s  # Pixels of smear per rad/s.
-    spins = [(0.0, px / f_t, 0.0) for px in COST_SMEARS_PX]
-    wall = [[] for _ in spins]
-    cpu = [[] for _ in spins]
+    cases = [(f"{px:g} px", [(0.0, px / f_t, 0.0)]) for px in COST_SMEARS_PX]
+    if spins:
+        cases.append(("moving", spins))
+    cpu = [[] for _ in cases]
+    wall = [[] for _ in cases]
     for i in range(repeats):
         image = samples[i % len(samples)]
-        for k, spin in enumerate(spins):
-            t0, c0 = time.perf_counter(), time.thread_time()
+        for k, (_, case_spins) in enumerate(cases):
+            spin = case_spins[i % len(case_spins)]
+            t0, c0 = time.perf_counter(), time.process_time()
             camera.apply(image, spin)
-            cpu[k].append(time.thread_time() - c0)
+            cpu[k].append(time.process_time() - c0)
             wall[k].append(time.perf_counter() - t0)
-    for clock, times in (("wall", wall), ("CPU", cpu)):
-        cells = ", ".join(f"{px:g} px {np.median(t) * 1e3:.3f}" for px, t in zip(COST_SMEARS_PX, times))
-        overall = float(np.median(np.concatenate(times))) * 1e3
-        print(f"camera model alone (ers7), {clock} ms a frame, median of {repeats} per smear length, interleaved: "
-              f"{cells}; all {overall:.3f} ms (target <= {TARGET_MODEL_MS} ms: {_met(overall <= TARGET_MODEL_MS)})")
+    for clock, times in (("CPU (process_time)", cpu), ("wall", wall)):
+        cells = ", ".join(f"{name} {np.median(t) * 1e3:.3f} (IQR {np.percentile(t, 25) * 1e3:.3f}–"
+                          f"{np.percentile(t, 75) * 1e3:.3f})" for (name, _), t in zip(cases, times))
+        print(f"camera model alone (ers7), {clock} ms a frame, median of {repeats} per case, interleaved: {cells}")
+    still = float(np.median(cpu[0])) * 1e3
+    moving = float(np.median(cpu[-1])) * 1e3 if spins else math.nan
+    print(f"[cost ers7] camera model, CPU ms a frame: still {still:.3f} (target <= {TARGET_MODEL_MS} ms: "
+          f"{_met(still <= TARGET_MODEL_MS)}), moving {moving:.3f} (target <= {TARGET_MODEL_MS} ms: "
+          f"{_met(moving <= TARGET_MODEL_MS)}); the moving trials' smears: the camera spins of `moving` above")
 
 
 def _pct(a: np.ndarray, q: float, pct: bool) -> str:
@@ -261,6 +272,7 @@ def _measure(camera_model: str, motion: str, args, world, index, cameras, cam_na
     frames = 0
     in_view_done = 0
     blur_px = []
+    spins = []  # The camera's spin at each capture (rad/s, camera frame), for the cost micro-benchmark.
     velocity = np.zeros(6)
     lo, hi = HEAD_LOWER, HEAD_UPPER
     while in_view_done < args.samples:
@@ -289,6 +301,7 @@ def _measure(camera_model: str, motion: str, args, world, index, cameras, cam_na
         if camera is not None:
             image = camera.apply(image, spin)
             blur_px.append(math.hypot(*camera.blur_px(spin)))
+            spins.append(np.array(spin))
         t2 = time.perf_counter()
         det = detector.detect(image)
         t3 = time.perf_counter()
@@ -330,7 +343,7 @@ def _measure(camera_model: str, motion: str, args, world, index, cameras, cam_na
                                             data.cam_xmat[index.camera_id].reshape(3, 3), ball))
         row["bear"].append(abs(math.degrees(est.bearing - math.atan2(ball[1] - y0, ball[0] - x0))))
     return dict(rows=rows, false_pos=false_pos, empty=empty, frames=frames, render_s=render_s,
-                detect_s=detect_s, model_s=model_s, blur_px=blur_px, centre_err=centre_err, signed=signed,
+                detect_s=detect_s, model_s=model_s, blur_px=blur_px, spins=spins, centre_err=centre_err, signed=signed,
                 per_degree=per_degree)
 
 

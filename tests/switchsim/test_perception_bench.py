@@ -21,7 +21,8 @@ def test_moving_trials_blur_the_same_placements_and_print_every_verdict(capsys):
     moving = [line for line in out.splitlines() if line.startswith("[moving ers7] detector")]
     still = [line for line in out.splitlines() if line.startswith("[still ers7] detector")]
     assert "smear p50" in moving[0] and "smear" not in still[0]  # Only the moving trials blur.
-    assert "camera model alone (ers7), wall ms a frame" in out and "CPU ms a frame" in out
+    assert "camera model alone (ers7), CPU (process_time) ms a frame" in out and "wall ms a frame" in out
+    assert "[cost ers7] camera model, CPU ms a frame: still" in out and "moving" in out
     for model in ("ideal", "ers7"):  # The match frames' row, each camera model's own match.
         line = next(line for line in out.splitlines() if line.startswith(f"[match {model}] "))
         assert "false positives" in line and "misplaced detections" in line
