@@ -91,3 +91,11 @@ def test_targets_say_met_and_not_met():
     assert met["open: exactly one believed striker, radio burst40"] is False
     text = roles.format_targets(rows)
     assert "NOT met" in text and " met" in text
+
+
+def test_the_camera_model_reaches_the_match_config():
+    """`bench roles --camera-model`: each job's camera model is its match's (default ers7)."""
+    job = roles.Job("open", "switch", "camera", "none", 0, 1.0)
+    assert roles.build_config(job).match.camera_model == "ers7"
+    ideal = roles.Job("open", "switch", "camera", "none", 0, 1.0, camera_model="ideal")
+    assert roles.build_config(ideal).match.camera_model == "ideal"
