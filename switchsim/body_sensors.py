@@ -87,39 +87,56 @@ def attitude_from_up(up: np.ndarray) -> tuple[float, float, np.ndarray]:
     """Roll, pitch (radians; roll positive left side up, pitch positive nose down) and a yaw-free
     w-x-y-z quaternion (trunk -> world) from the world's up direction in the trunk frame."""
     ux, uy, uz = (float(v) for v in up)
-    roll = math.atan2(uy, uz)
-    pitch = math.atan2(-ux, math.hypot(uy, uz))
-    # R = Ry(pitch) Rx(roll): its third row is (-sin p, cos p sin r, cos p cos r), the up vector.
-    qy = np.array([math.cos(pitch / 2), 0.0, math.sin(pitch / 2), 0.0])
-    qx = np.array([math.cos(roll / 2), math.sin(roll / 2), 0.0, 0.0])
-    return roll, pitch, _quat_mul(qy, qx)
+    roll, pitch = _roll_pitch(ux, uy, uz)
+    return roll, pitch, np.array(_level_quat(roll, pitch))
 
 
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+def _roll_pitch(ux: float, uy: float, uz: float) -> tuple[float, float]:
+    return math.atan2(uy, uz), math.atan2(-ux, math.hypot(uy, uz))
 
 
-def _rotation(roll: float, pitch: float) -> np.ndarray:
-    """Ry(pitch) Rx(roll): trunk -> a level frame with the trunk's heading."""
-    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
-    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+def _level_quat(roll: float, pitch: float) -> tuple[float, float, float, float]:
+    """The quaternion of R = Ry(pitch) Rx(roll): qy * qx, in Python floats.
+
+    The product keeps every term of the general quaternion product, zeros included, in its
+    order, so the numbers are those of multiplying the two quaternions as arrays (a match's
+    same-match fingerprints depend on it)."""
+    w1, x1, y1, z1 = math.cos(pitch / 2), 0.0, math.sin(pitch / 2), 0.0
+    w2, x2, y2, z2 = math.cos(roll / 2), math.sin(roll / 2), 0.0, 0.0
+    return (w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
+
+
+def _rotation(roll, pitch) -> np.ndarray:
+    """Ry(pitch) Rx(roll): trunk -> a level frame with the trunk's heading; (..., 3, 3) for
+    arrays of angles."""
+    cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
+    shape = np.shape(cr)
+    rx, ry = np.zeros(shape + (3, 3)), np.zeros(shape + (3, 3))
+    rx[..., 0, 0] = 1.0
+    rx[..., 1, 1], rx[..., 1, 2], rx[..., 2, 1], rx[..., 2, 2] = cr, -sr, sr, cr
+    ry[..., 1, 1] = 1.0
+    ry[..., 0, 0], ry[..., 0, 2], ry[..., 2, 0], ry[..., 2, 2] = cp, sp, -sp, cp
     return ry @ rx
 
 
-def height_from_legs(joints: np.ndarray, roll: float, pitch: float) -> float:
+def height_from_legs(joints: np.ndarray, roll, pitch):
     """The trunk centre's height above the carpet (metres) from the 12 leg joint readings and the
-    attitude: the lowest paw sphere is taken to rest on the carpet."""
-    paws = leg_kinematics.forward(leg_kinematics.ctrl_to_leg_angles(np.asarray(joints)[:12]))
-    level = paws @ _rotation(roll, pitch).T  # (4, 3): paw centres in the level frame.
-    return float(-level[:, 2].min() + ers7.PAW_RADIUS)
+    attitude: the lowest paw sphere is taken to rest on the carpet. For several robots at once,
+    joints (R, >=12) and roll, pitch (R,) give R heights."""
+    joints = np.asarray(joints, dtype=float)
+    paws = leg_kinematics.forward(leg_kinematics.ctrl_to_leg_angles(joints[..., :12]))
+    level = paws @ np.swapaxes(_rotation(roll, pitch), -1, -2)  # (..., 4, 3): paw centres, level frame.
+    height = -level[..., 2].min(axis=-1) + ers7.PAW_RADIUS
+    return float(height) if height.ndim == 0 else height
 
 
 class BodySensors:
     """The ERS-7 body-sensor model for a set of robots.
+
+    `read_all` reads several robots in one vectorised pass (a match reads its whole team so,
+    every brain period); `read` reads one. Both give the same numbers, in the same order of
+    noise draws, as reading the robots one at a time.
 
     Args:
       n_robots: how many robots it reads.
@@ -134,32 +151,56 @@ class BodySensors:
         self.rng = rng
         # Per filter (attitude, fall): the gain of one reading and each robot's low-passed reading.
         self._alpha = tuple(1.0 - math.exp(-dt / tau) for tau in (self.params.attitude_tau, self.params.fall_tau))
-        self._accel: list[list[np.ndarray] | None] = [None] * n_robots
+        self._slow = np.zeros((n_robots, 3))
+        self._fast = np.zeros((n_robots, 3))
+        self._fresh = np.ones(n_robots, dtype=bool)  # No reading yet since power-up or `reset`.
 
     def read(self, i: int, joints: np.ndarray, accel: np.ndarray) -> BodyReading:
         """Robot i's readings from its true joint angles and its accelerometer's true reading
         (proper acceleration in the trunk frame, m/s²: +g along the trunk's up when at rest)."""
+        return self.read_all(np.array([i]), np.asarray(joints, dtype=float)[None],
+                             np.asarray(accel, dtype=float)[None])[0]
+
+    def read_all(self, robots: np.ndarray, joints: np.ndarray, accel: np.ndarray) -> list[BodyReading]:
+        """The readings of `robots` (indices, in the order their noise is drawn) from their true
+        joint angles (R, J) and accelerometer readings (R, 3), as `read` robot after robot."""
         p = self.params
-        noisy_joints = joints + self.rng.normal(0.0, p.joint_sigma, joints.shape)
-        sample = np.asarray(accel, dtype=float) + self.rng.normal(0.0, p.accel_sigma, 3)
-        states = self._accel[i]
-        if states is None:  # At power-up the robot assumes it stands level.
-            states = [np.array([0.0, 0.0, GRAVITY]) for _ in self._alpha]
-        if np.linalg.norm(sample) >= FREE_FALL * GRAVITY:
-            states = [state + alpha * (sample - state) for state, alpha in zip(states, self._alpha)]
-        # else: near free fall (in the air, or a bounce) the reading carries no attitude: keep the last one.
-        self._accel[i] = states
-        slow, fast = states
-        up_slow, up_fast = slow / np.linalg.norm(slow), fast / np.linalg.norm(fast)
-        if float(up_slow @ up_fast) < math.cos(SNAP_ANGLE):
-            slow, up_slow = fast.copy(), up_fast
-            self._accel[i] = [slow, fast]
-        roll, pitch, _ = attitude_from_up(up_slow)
-        _, _, quat = attitude_from_up(up_fast)
-        height = height_from_legs(noisy_joints, roll, pitch)
-        return BodyReading(joints=noisy_joints, trunk_roll=roll, trunk_pitch=pitch, trunk_quat=quat,
-                           trunk_height=height, yaw_rate=None)
+        robots = np.asarray(robots, dtype=np.intp)
+        joints, accel = np.asarray(joints, dtype=float), np.asarray(accel, dtype=float)
+        n_joints = joints.shape[-1]
+        # One block of draws, row by row: robot 1's joints then its accelerometer, then robot 2's...
+        # the order of drawing each robot's `normal(0, sigma, J)` and `normal(0, sigma, 3)` in turn.
+        # `0.0 + sigma * z` is how `Generator.normal` scales a standard normal draw.
+        z = self.rng.standard_normal((len(robots), n_joints + 3))
+        noisy_joints = joints + (0.0 + p.joint_sigma * z[:, :n_joints])
+        sample = accel + (0.0 + p.accel_sigma * z[:, n_joints:])
+        slow, fast = self._slow[robots], self._fast[robots]
+        fresh = self._fresh[robots]
+        if fresh.any():  # At power-up the robot assumes it stands level.
+            slow[fresh] = fast[fresh] = (0.0, 0.0, GRAVITY)
+        # Near free fall (in the air, or a bounce) a reading carries no attitude: keep the last one.
+        felt = np.sqrt(np.vecdot(sample, sample)) >= FREE_FALL * GRAVITY  # vecdot: as np.linalg.norm sums.
+        slow = np.where(felt[:, None], slow + self._alpha[0] * (sample - slow), slow)
+        fast = np.where(felt[:, None], fast + self._alpha[1] * (sample - fast), fast)
+        up_slow = slow / np.sqrt(np.vecdot(slow, slow))[:, None]
+        up_fast = fast / np.sqrt(np.vecdot(fast, fast))[:, None]
+        turned = np.vecdot(up_slow, up_fast) < math.cos(SNAP_ANGLE)
+        if turned.any():  # Turned over: the slow filter restarts from the fast one.
+            slow = np.where(turned[:, None], fast, slow)
+            up_slow = np.where(turned[:, None], up_fast, up_slow)
+        self._slow[robots], self._fast[robots], self._fresh[robots] = slow, fast, False
+        rolls, pitches, quats = [], [], []
+        for (sx, sy, sz), (fx, fy, fz) in zip(up_slow.tolist(), up_fast.tolist()):
+            roll, pitch = _roll_pitch(sx, sy, sz)
+            rolls.append(roll)
+            pitches.append(pitch)
+            quats.append(_level_quat(*_roll_pitch(fx, fy, fz)))
+        heights = height_from_legs(noisy_joints, np.array(rolls), np.array(pitches)).tolist()
+        quats = np.array(quats)
+        return [BodyReading(joints=noisy_joints[k], trunk_roll=rolls[k], trunk_pitch=pitches[k],
+                            trunk_quat=quats[k], trunk_height=heights[k], yaw_rate=None)
+                for k in range(len(robots))]
 
     def reset(self, i: int) -> None:
         """Forget robot i's filtered attitude (after a referee's placement, the robot was picked up)."""
-        self._accel[i] = None
+        self._fresh[i] = True

@@ -65,6 +65,12 @@ class Sensing:
         self.body = BodySensors(len(robots), brain_dt, body_rng) if match.body_sensors == "ers7" else None
         self.camera_model = None  # render.camera_model.CameraModel under camera_model = "ers7".
         self.robots = robots
+        # Index arrays into the data, robot by robot, for reading the whole team at once.
+        self._robot_order = np.arange(len(robots))
+        self._trunk_ids = np.array([r.trunk_body_id for r in robots], dtype=np.intp)
+        self._joint_sensors = np.array([r.joint_sensors for r in robots], dtype=np.intp)
+        addresses = np.arange(model.nsensordata)
+        self._accel_sensors = np.array([addresses[r.sensors[self._accel]] for r in robots], dtype=np.intp)
         self.level = match.perception
         self.match = match
         self.dims = dims
@@ -118,13 +124,20 @@ class Sensing:
         if frame_due:
             self._next_frame += self.camera_period
         ball_world = data.xpos[self._ball]
+        # Every robot's trunk pose and body sensors in one read of the data's arrays (the same
+        # numbers as robot by robot: `true_pose`, `_body`).
+        trunk = self._trunk_ids
+        xy = data.xpos[trunk, :2].tolist()
+        xmat = data.xmat[trunk]
+        zz = xmat[:, 8].tolist()
+        headings = [math.atan2(m3, m0) for m3, m0 in xmat[:, [3, 0]].tolist()]
+        bodies = self._bodies(data, xmat, headings)
         out = []
         for i, r in enumerate(self.robots):
-            m = data.xmat[r.trunk_body_id]
-            self.last_fallen[i] = tilt_from_z(m[8]) > FALL_TILT
-            x, y, heading = self.true_pose(data, i)
+            self.last_fallen[i] = tilt_from_z(zz[i]) > FALL_TILT
+            (x, y), heading = xy[i], headings[i]
             pose = self._pose(r.slot.team, x, y, heading)
-            obs = Observation(t=t, pose=pose, **self._body(data, i, r, m, heading))
+            obs = Observation(t=t, pose=pose, **bodies[i])
             placed = self.placements.pop(i, None)
             if placed is not None:
                 obs.placed = world_to_team(r.slot.team, *placed)
@@ -149,21 +162,25 @@ class Sensing:
         nh = self.rng.normal(0.0, self.match.pose_noise_heading) if self.match.pose_noise_heading > 0 else 0
         return world_to_team(team, x + nx[0], y + nx[1], heading + nh)
 
-    def _body(self, data: mujoco.MjData, i: int, r, m: np.ndarray, heading: float) -> dict:
-        """Robot i's body-sensor fields of its `Observation`: modelled (ers7) or exact (ideal)."""
-        # The encoders (MJCF jointpos sensors): computed with the rest of the sensors and the body
-        # poses at the last physics step's start, so joints, accelerometer and attitude are of one instant.
-        joints = data.sensordata[r.joint_sensors]
+    def _bodies(self, data: mujoco.MjData, xmat: np.ndarray, headings: list[float]) -> list[dict]:
+        """Every robot's body-sensor fields of its `Observation`: modelled (ers7) or exact (ideal).
+
+        The encoders (MJCF jointpos sensors) are computed with the rest of the sensors and the body
+        poses at the last physics step's start, so joints, accelerometer and attitude are of one instant."""
+        joints = data.sensordata[self._joint_sensors]  # (robots, joints): a copy.
         if self.body is not None:
-            reading = self.body.read(i, joints, r.sensor(data, self._accel))
-            return dict(trunk_height=reading.trunk_height, trunk_roll=reading.trunk_roll,
-                        trunk_pitch=reading.trunk_pitch, trunk_quat=reading.trunk_quat,
-                        yaw_rate=reading.yaw_rate, joints=reading.joints)
-        # The trunk's z axis in the world is xmat's third column.
-        roll, pitch = roll_pitch_in_heading_frame(m[2], m[5], m[8], heading)
-        return dict(trunk_height=float(data.xpos[r.trunk_body_id, 2]), trunk_roll=roll, trunk_pitch=pitch,
-                    trunk_quat=data.xquat[r.trunk_body_id].copy(),
-                    yaw_rate=float(r.sensor(data, self._gyro)[2]), joints=joints.copy())
+            readings = self.body.read_all(self._robot_order, joints, data.sensordata[self._accel_sensors])
+            return [dict(trunk_height=b.trunk_height, trunk_roll=b.trunk_roll, trunk_pitch=b.trunk_pitch,
+                         trunk_quat=b.trunk_quat, yaw_rate=b.yaw_rate, joints=b.joints) for b in readings]
+        out = []
+        for i, r in enumerate(self.robots):
+            m = xmat[i]
+            # The trunk's z axis in the world is xmat's third column.
+            roll, pitch = roll_pitch_in_heading_frame(m[2], m[5], m[8], headings[i])
+            out.append(dict(trunk_height=float(data.xpos[r.trunk_body_id, 2]), trunk_roll=roll, trunk_pitch=pitch,
+                            trunk_quat=data.xquat[r.trunk_body_id].copy(),
+                            yaw_rate=float(r.sensor(data, self._gyro)[2]), joints=joints[i]))
+        return out
 
     def _camera_spin(self, data: mujoco.MjData) -> list[np.ndarray]:
         """Each head camera's angular velocity (rad/s, camera frame) now: the motion blur's cause."""

@@ -122,3 +122,26 @@ def test_the_sweep_s_estimator_is_the_body_sensors_one():
     swept = estimate(readings, params.attitude_tau, 0.032, params.fall_tau, SNAP_ANGLE)
     np.testing.assert_allclose(swept[:, 0], [r.trunk_roll for r in model], atol=1e-12)
     np.testing.assert_allclose(swept[:, 1], [r.trunk_pitch for r in model], atol=1e-12)
+
+
+def test_reading_the_team_at_once_gives_each_robot_s_readings_bit_for_bit():
+    """`read_all` (a match reads its team so) equals reading the robots one after another with the
+    same generator: the same noise draws in the same order, the same filters, the same numbers —
+    through free fall, a turn-over and a reset."""
+    robots, stand = 4, OmniWalk().stand_targets()
+    team, alone = (BodySensors(robots, 0.032, np.random.default_rng(11)) for _ in range(2))
+    rng = np.random.default_rng(2)
+    for step in range(120):
+        joints = stand + rng.normal(0.0, 0.2, (robots, stand.size))
+        accel = rng.normal(0.0, 3.0, (robots, 3)) + [0.0, 0.0, GRAVITY]
+        accel[step % robots] = [(0.0, 0.0, 0.1), (0.0, GRAVITY, 0.0), (0.0, 0.0, -GRAVITY)][step % 3]
+        if step == 60:
+            team.reset(2)
+            alone.reset(2)
+        together = team.read_all(np.arange(robots), joints, accel)
+        for i in range(robots):
+            one = alone.read(i, joints[i], accel[i])
+            np.testing.assert_array_equal(together[i].joints, one.joints)
+            np.testing.assert_array_equal(together[i].trunk_quat, one.trunk_quat)
+            assert (together[i].trunk_roll, together[i].trunk_pitch, together[i].trunk_height) == \
+                (one.trunk_roll, one.trunk_pitch, one.trunk_height)
