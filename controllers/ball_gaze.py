@@ -22,7 +22,8 @@ import numpy as np
 
 from arena.dimensions import wrap_angle
 from controllers.head import HeadTracker, clip_head
-from perception.ball_estimate import camera_in_robot
+from perception.ball_estimate import robot_frame_from_trunk
+from perception.camera_geometry import head_camera_in_trunk
 
 STAND_TRUNK_HEIGHT = 0.1226  # Metres: the trunk's height when standing (models/ers7/README.md, measured).
 AIM_STEPS = 4  # Correction steps: 4 leave the point within a few pixels of the middle (measured, 0.22-3 m).
@@ -66,11 +67,12 @@ class CentringHeadTracker(HeadTracker):
         c, s = math.cos(heading), math.sin(heading)
         target = np.array([c * dx + s * dy, -s * dx + c * dy, point[2] if len(point) > 2 else 0.042])
         tilt, pan = (float(v) for v in HeadTracker.aim((0.0, 0.0, 0.0), tuple(target))[:2])
+        # `perception.ball_estimate.camera_in_robot` with the trunk's part, which the steps share, made once.
+        trunk = robot_frame_from_trunk(self.trunk_height, self.trunk_roll, self.trunk_pitch)
         for _ in range(AIM_STEPS):
             # The point in the camera's frame (x along the optical axis, y left, z up): turn the pan
             # and the tilt by the angles it lies off the axis.
-            in_camera = camera_in_robot(tilt, pan, 0.0, self.trunk_height, self.trunk_roll,
-                                        self.trunk_pitch).inverse().apply(target)
+            in_camera = trunk.compose(head_camera_in_trunk(tilt, pan, 0.0)).inverse().apply(target)
             depth = max(float(in_camera[0]), 1e-3)
             pan += math.atan2(float(in_camera[1]), depth)
             tilt += math.atan2(float(in_camera[2]), math.hypot(depth, float(in_camera[1])))
