@@ -42,6 +42,12 @@ SIDE_SIGN = np.array([1.0 if leg in c.LEFT_LEGS else -1.0 for leg in c.LEGS])
 # Joint limits, shape (4, 3): radians, read from the ERS-7's compiled MJCF (arena.body), not copied.
 JOINT_LOWER, JOINT_UPPER = (np.array(a) for a in zip(*(joint_limits().of(c.LEG_JOINTS[leg]) for leg in c.LEGS)))
 
+# The inverse's constant subexpressions, computed once (the same numbers as inline).
+_L1_SQ, _L2_SQ = L1 ** 2, L2 ** 2
+_TWO_L1_L2 = 2 * L1 * L2
+_KNEE_L2 = KNEE_SIGN * L2
+_ABDUCTOR_LOWER, _ABDUCTOR_UPPER = JOINT_LOWER[..., 1], JOINT_UPPER[..., 1]
+
 _REACH_TOLERANCE = 1e-6  # Metres: how far the clipped solution's FK may miss the target and still count as reached.
 
 
@@ -57,7 +63,7 @@ def forward(q: np.ndarray) -> np.ndarray:
     """
     q = np.asarray(q, dtype=float)
     q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2]
-    vx = KNEE_SIGN * L2 * np.sin(q3)
+    vx = _KNEE_L2 * np.sin(q3)
     r = L1 + L2 * np.cos(q3)  # Length of the leg's projection on the J2 frame's -z axis.
     # R2: roll about SIDE_SIGN·x: (vx, 0, -r) -> (vx, side·r·sin q2, -r·cos q2).
     y = SIDE_SIGN * r * np.sin(q2)
@@ -113,9 +119,9 @@ def inverse(p: np.ndarray) -> IKResult:
     dx, dy, dz = d[..., 0], d[..., 1], d[..., 2]
     dist2 = dx * dx + dy * dy + dz * dz
     # Knee from the hip-to-paw distance (law of cosines), flexed branch q3 >= 0.
-    cos_q3 = (dist2 - L1 ** 2 - L2 ** 2) / (2 * L1 * L2)
+    cos_q3 = (dist2 - _L1_SQ - _L2_SQ) / _TWO_L1_L2
     q3 = np.arccos(_clip(cos_q3, -1.0, 1.0))
-    vx = KNEE_SIGN * L2 * np.sin(q3)
+    vx = _KNEE_L2 * np.sin(q3)
     r = L1 + L2 * np.cos(q3)
     # Abductor from the lateral offset: y = side·r·sin q2.
     sin_q2 = np.where(r > 1e-9, SIDE_SIGN * dy / np.maximum(r, 1e-9), 0.0)
@@ -127,7 +133,7 @@ def inverse(p: np.ndarray) -> IKResult:
     q1 = wrap_angle(q1)
     # Where the abductor limit binds, re-aim the rotator for the clipped roll so
     # the paw still lands as close as it can in the pitch plane.
-    q2c = _clip(q2, JOINT_LOWER[..., 1], JOINT_UPPER[..., 1])
+    q2c = _clip(q2, _ABDUCTOR_LOWER, _ABDUCTOR_UPPER)
     bound = q2c != q2
     if bound.any():
         q1 = np.where(bound, pitch_angle - np.arctan2(-r * np.cos(q2c), vx), q1)

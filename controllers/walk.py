@@ -159,27 +159,34 @@ def joint_targets(plans: list[MotionPlan]) -> list[np.ndarray]:
     so a robot's targets are the same whether it is solved alone or with its team.
     """
     out: list[np.ndarray | None] = [None] * len(plans)
-    groups: dict[tuple, list[int]] = {}
+    # Plans grouped by gait shape, balance gains and frame count (the same object is the usual case:
+    # `is` before `==` spares comparing the frozen dataclasses field by field).
+    groups: list[tuple[gait.TrotParams, Balance, int, list[int]]] = []
     for k, plan in enumerate(plans):
-        key = (plan.walk.params, plan.walk.balance, len(plan.phases))
-        groups.setdefault(key, []).append(k)
-    for (params, balance, _), members in groups.items():
+        walk, f = plan.walk, len(plan.phases)
+        for params, balance, frames, members in groups:
+            if frames == f and (params is walk.params or params == walk.params) and \
+                    (balance is walk.balance or balance == walk.balance):
+                members.append(k)
+                break
+        else:
+            groups.append((walk.params, walk.balance, f, [k]))
+    for params, balance, f, members in groups:
         group = [plans[k] for k in members]
+        r = len(group)
         phases = np.array([p.phases for p in group])  # (R, F)
         drives = np.array([p.drives for p in group])  # (R, F, 3)
         lifts = np.array([p.lifts for p in group])
         roll = np.array([p.roll for p in group])
         pitch = np.array([p.pitch for p in group])
-        r, f = phases.shape
         steps = gait.step_vectors_batch(drives.reshape(r * f, 3), params).reshape(r, f, 4, 2)
         feet = _paw_targets(params, balance, phases, steps, lifts, roll[:, None], pitch[:, None])
         ik = lk.inverse(feet)
-        angles = lk.leg_angles_to_ctrl(ik.q)  # (R, F, 12)
+        targets = np.empty((r, f, 15))  # Each robot's rows are a view of this block.
+        targets[..., :12] = lk.leg_angles_to_ctrl(ik.q)  # (R, F, 12)
+        targets[..., 12:] = np.array([p.head for p in group])[:, None, :]
         for i, (k, plan) in enumerate(zip(members, group)):
-            targets = np.empty((f, 15))
-            targets[:, :12] = angles[i]
-            targets[:, 12:] = plan.head
-            out[k] = targets
+            out[k] = targets[i]
             plan.walk.last_feet = feet[i, -1]
             plan.walk._last_ik = lk.IKResult(q=ik.q[i], target=feet[i])
     return out
@@ -297,22 +304,31 @@ class OmniWalk:
         """`step_frames` without the geometry: advance the walk's state and return the plan
         (`joint_targets` turns it, with other robots' plans, into joint angles)."""
         lim, dt = self.limits, self.control_dt
-        target = self._feasible(lim.clamp(command)).tolist()
-        max_dv = (lim.accel_linear * dt, lim.accel_linear * dt, lim.accel_turn * dt)
-        target_moving = any(v != 0.0 for v in target)
-        vel = self.velocity.tolist()
-        yaw_loop = yaw_rate is not None and self.balance.yaw_gain > 0
+        # `WalkLimits.clamp`, then `_feasible`, in Python floats (the same numbers as on arrays).
+        tx, ty, to = self._feasible((float(min(max(command.vx, -lim.max_backward), lim.max_forward)),
+                                     float(min(max(command.vy, -lim.max_sideways), lim.max_sideways)),
+                                     float(min(max(command.omega, -lim.max_turn), lim.max_turn))))
+        m_lin, m_turn = lim.accel_linear * dt, lim.accel_turn * dt
+        target_moving = tx != 0.0 or ty != 0.0 or to != 0.0
+        vx, vy, om = self.velocity.tolist()
+        balance = self.balance
+        yaw_loop = yaw_rate is not None and balance.yaw_gain > 0
+        phase_step = dt / self.params.period
         phases, drives, lifts = [], [], []
-        # Scalar Python for the few per-frame state updates (cheaper than numpy on 3-vectors);
-        # the geometry below is one numpy pass over all frames.
+        # Scalar Python for the few per-frame state updates (cheaper than numpy on 3-vectors), one
+        # line per component; the geometry is one numpy pass over all frames (`joint_targets`).
         for _ in range(frames):
-            vel = [v + min(max(tv - v, -m), m) for v, tv, m in zip(vel, target, max_dv)]
-            vel = [0.0 if abs(v) < 1e-6 else v for v in vel]
-            moving = target_moving or any(v != 0.0 for v in vel)
+            vx += min(max(tx - vx, -m_lin), m_lin)
+            vy += min(max(ty - vy, -m_lin), m_lin)
+            om += min(max(to - om, -m_turn), m_turn)
+            vx = 0.0 if abs(vx) < 1e-6 else vx
+            vy = 0.0 if abs(vy) < 1e-6 else vy
+            om = 0.0 if abs(om) < 1e-6 else om
+            moving = target_moving or vx != 0.0 or vy != 0.0 or om != 0.0
             if moving:
                 self.walking = True
             if self.walking:
-                new_phase = self.phase + dt / self.params.period
+                new_phase = self.phase + phase_step
                 if not moving:
                     # Stop on the next half-period boundary: there every foot is on
                     # the ground (duty >= 0.5) and, with a zero stroke, on its neutral point.
@@ -321,17 +337,17 @@ class OmniWalk:
                         new_phase = boundary
                         self.walking = False
                 self.phase = new_phase % 1.0
-            drive = list(vel)
+            drive_omega = om
             if yaw_loop and self.walking:
-                e = self.yaw_error + (vel[2] - yaw_rate) * dt
-                self.yaw_error = float(min(max(e, -self.balance.max_yaw_error), self.balance.max_yaw_error))
-                drive[2] += self.balance.yaw_gain * self.yaw_error
+                e = self.yaw_error + (om - yaw_rate) * dt
+                self.yaw_error = float(min(max(e, -balance.max_yaw_error), balance.max_yaw_error))
+                drive_omega += balance.yaw_gain * self.yaw_error
             elif not self.walking:
                 self.yaw_error = 0.0
             phases.append(self.phase)
-            drives.append(drive)
+            drives.append((vx, vy, drive_omega))
             lifts.append(1.0 if self.walking else 0.0)
-        self.velocity = np.array(vel)
+        self.velocity = np.array((vx, vy, om))
         head = DEFAULT_HEAD if head is None else np.clip(np.asarray(head, dtype=float), HEAD_LOWER, HEAD_UPPER)
         return MotionPlan(self, np.array(phases), np.array(drives), np.array(lifts), roll, pitch, head)
 
@@ -343,14 +359,15 @@ class OmniWalk:
 
     # --- Helpers -------------------------------------------------------------
 
-    def _feasible(self, v: np.ndarray) -> np.ndarray:
-        """Scale a command down uniformly so no foot's stroke exceeds max_step_length."""
+    def _feasible(self, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        """Scale a command (vx, vy, omega) down uniformly so no foot's stroke exceeds max_step_length."""
         # `gait.max_stroke` in scalar Python: this runs every brain step, on four feet.
-        vx, vy, omega = float(v[0]), float(v[1]), float(v[2])
+        vx, vy, omega = v
         stance = self.params.stance_time
         stroke = stance * max(math.hypot(vx - omega * fy, vy + omega * fx) for fx, fy in self._neutral_xy)
         if stroke > self.params.max_step_length > 0:
-            v = v * (self.params.max_step_length / stroke)
+            k = self.params.max_step_length / stroke
+            return vx * k, vy * k, omega * k
         return v
 
     def _feet(self, steps: np.ndarray, lift: float, roll: float, pitch: float) -> np.ndarray:
