@@ -33,7 +33,7 @@ from controllers.skills import GoToPose, SkillInput, Striker
 from controllers.walk import STOP, WalkCommand, WalkLimits
 from models.ers7 import constants as c
 from switchsim.bench.field_sim import FieldSim
-from switchsim.bench.harness import RobotSim
+from switchsim.bench.harness import RobotSim, add_physics_arguments, physics_from_args
 from switchsim.body_sensors import BodySensors
 from switchsim import arg_types
 
@@ -50,23 +50,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="random falls of the get-up trials, the back included (default 50)")
     parser.add_argument("--speed-seconds", type=arg_types.positive_float, default=10.0,
                         help="seconds each speed is measured over (default 10)")
-    parser.add_argument("--config", metavar="FILE", default=None,
-                        help="a configuration file whose [physics] section (step, contacts, solver) the "
-                             "robot is simulated with, as in a match (default: the model's own, a 2-ms step)")
-    parser.add_argument("--timestep", type=arg_types.positive_float, default=None, metavar="SECONDS",
-                        help="physics step, overriding the file's: 0.002, 0.004 or 0.008")
-
-
-def physics_from_args(args: argparse.Namespace):
-    """The `[physics]` settings asked for (a `PhysicsConfig`), or None for the model as it is."""
-    from switchsim import config as cfg
-
-    if getattr(args, "config", None) is None and getattr(args, "timestep", None) is None:
-        return None
-    config = cfg.load(args.config) if args.config else cfg.Config()
-    if args.timestep is not None:
-        config = config.replace(physics={"timestep": args.timestep})
-    return config.physics
+    add_physics_arguments(parser, "a configuration file whose [physics] section (step, contacts, solver) the "
+                                  "robot is simulated with, as in a match (default: the model's own, a 2-ms step)")
 
 
 def run(args: argparse.Namespace) -> int:

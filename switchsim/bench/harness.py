@@ -13,6 +13,7 @@ Physics at the model's timestep (2 ms), or `physics.timestep` when a
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import mujoco
@@ -24,6 +25,7 @@ from controllers.getup import GetUp
 from controllers.walk import OmniWalk, STOP, WalkCommand
 from models.ers7 import constants as c
 from switchsim.body_sensors import BodySensors
+from switchsim import arg_types
 from switchsim.config import Config, MatchConfig, PhysicsConfig, control_every, physics_options
 
 # Physics steps per control tick with the default 2-ms step, as in a match: 4 × 2 ms = 8 ms
@@ -37,6 +39,33 @@ def apply_physics(model: mujoco.MjModel, physics: PhysicsConfig) -> mujoco.MjMod
     if physics.contacts == "lean":
         composer.lean_contacts(model)
     return model
+
+
+def add_physics_arguments(parser: argparse.ArgumentParser, config_help: str) -> None:
+    """The benches' `--config FILE` (its help says what the bench takes from the file) and
+    `--timestep SECONDS` (overriding the file's step); `config_from_args` reads them."""
+    parser.add_argument("--config", metavar="FILE", type=arg_types.in_file, default=None, help=config_help)
+    parser.add_argument("--timestep", type=arg_types.positive_float, default=None, metavar="SECONDS",
+                        help="physics step, overriding the file's: 0.002, 0.004 or 0.008")
+
+
+def config_from_args(args: argparse.Namespace) -> Config:
+    """The configuration `--config` and `--timestep` ask for: the file's (every key at its default
+    without one), with the step replaced. A bad file or step raises `ConfigError` (exit 2 from the CLI)."""
+    from switchsim import config as cfg
+
+    config = cfg.load(args.config) if getattr(args, "config", None) else cfg.Config()
+    if getattr(args, "timestep", None) is not None:
+        config = config.replace(physics={"timestep": args.timestep})
+    return config
+
+
+def physics_from_args(args: argparse.Namespace) -> PhysicsConfig | None:
+    """The `[physics]` settings `--config` / `--timestep` ask for, or None when neither was given
+    (a bench then uses its model as it is)."""
+    if getattr(args, "config", None) is None and getattr(args, "timestep", None) is None:
+        return None
+    return config_from_args(args).physics
 
 
 class RobotSim:

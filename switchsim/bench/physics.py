@@ -19,6 +19,7 @@ import mujoco
 from arena import composer
 from arena.dimensions import BALL_RADIUS
 from switchsim import arg_types
+from switchsim.bench.harness import add_physics_arguments, config_from_args
 
 ROLL_SPEEDS = (0.5, 1.0, 1.3)  # m/s: a slow pass to a firm one that still stops on the carpet.
 _ROLL_START_X = -2.2  # Metres: near the blue goal line, rolling +x (4.9 m of carpet ahead).
@@ -31,20 +32,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="game seconds simulated per row (default 10)")
     parser.add_argument("--robots", type=arg_types.int_range(1, 8), nargs="+", default=[4, 8],
                         help="total robots per row, 1-8, blue first (default 4 8)")
-    parser.add_argument("--config", metavar="FILE", default=None,
-                        help="a configuration file whose [physics] section the world is stepped with "
-                             "(default: every key at its default)")
-    parser.add_argument("--timestep", type=arg_types.positive_float, default=None, metavar="SECONDS",
-                        help="physics step, overriding the file's: 0.002, 0.004 or 0.008")
-
-
-def _physics(args: argparse.Namespace):
-    from switchsim import config as cfg
-
-    config = cfg.load(args.config) if getattr(args, "config", None) else cfg.Config()
-    if getattr(args, "timestep", None) is not None:
-        config = config.replace(physics={"timestep": args.timestep})
-    return config.physics
+    add_physics_arguments(parser, "a configuration file whose [physics] section the world is stepped with "
+                                  "(default: every key at its default)")
 
 
 def _world(blue: int, red: int, physics=None) -> composer.World:
@@ -91,7 +80,7 @@ def ball_rollout(speed: float, physics=None) -> tuple[float, float]:
 
 
 def run(args: argparse.Namespace) -> int:
-    physics = _physics(args)
+    physics = config_from_args(args).physics
     print(f"physics: step {physics.timestep * 1000:g} ms, contacts {physics.contacts}, jacobian {physics.jacobian}, "
           f"cone {physics.cone}, solver iterations {physics.solver_iterations}/{physics.ls_iterations}, "
           f"tolerance {physics.tolerance:g}")

@@ -30,8 +30,8 @@ worker thread beside the main thread's stages: its column is the worker's
 busy time, the main thread's wait for it is `physics_wait`, and "other"
 leaves physics out.
 `--config FILE` plays every match row, and steps the physics rows, with that
-file's settings (its `[physics]` step, contacts and solver above all; each row
-still sets its own team size, opponents, perception, seed and length); the
+file's settings (its `[physics]` step, contacts and solver above all; `--timestep` replaces
+the step; each row still sets its own team size, opponents, perception, seed and length); the
 header line says which physics the run used.
 It prints figures only; nothing is asserted about speed.
 """
@@ -86,9 +86,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--repeat", type=arg_types.positive_int, default=1,
                         help="runs of every row, the rows taking turns; each row shows its median "
                              "and the range (default 1; 3 or more on a noisy machine)")
-    parser.add_argument("--config", metavar="FILE", type=arg_types.in_file, default=None,
-                        help="a configuration file the match and physics rows start from, e.g. with a "
-                             "[physics] section (default: every key at its default)")
+    from switchsim.bench.harness import add_physics_arguments
+
+    add_physics_arguments(parser, "a configuration file the match and physics rows start from, e.g. with a "
+                                  "[physics] section (default: every key at its default)")
     parser.add_argument("--seed", type=arg_types.seed32, default=0,
                         help="seed of the matches and of the dm_control row, 0 to 2**32-1 (dm_control's "
                              "RandomState holds no more; default 0)")
@@ -243,10 +244,10 @@ def _measure(name: str, args: argparse.Namespace, base) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     _validate(args)
-    from switchsim import config as cfg
+    from switchsim.bench.harness import config_from_args
     from switchsim.config import ConfigError
 
-    base = cfg.load(args.config) if getattr(args, "config", None) else cfg.Config()
+    base = config_from_args(args)  # --config, --timestep (switchsim.bench.harness).
     p = base.physics
     print(f"[speed] physics: step {p.timestep * 1000:g} ms, contacts {p.contacts}, jacobian {p.jacobian}, "
           f"cone {p.cone}, solver iterations {p.solver_iterations}/{p.ls_iterations}, tolerance {p.tolerance:g}",

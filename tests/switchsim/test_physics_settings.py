@@ -76,3 +76,22 @@ def test_the_ball_rolls_as_far_at_4_ms_as_at_2_ms():
     assert 2.0 < at_2[0] < 3.2  # About 2.6 m from 1 m/s (arena/field.py).
     assert at_4[0] == pytest.approx(at_2[0], rel=0.05)
     assert at_4[1] == pytest.approx(at_2[1], rel=0.05)
+
+
+@pytest.mark.parametrize("bench", ["gait", "physics", "speed"])
+def test_the_benches_read_config_and_timestep_alike(bench, tmp_path):
+    """`bench gait`, `bench physics` and `bench speed` share one reading of `--config` and
+    `--timestep` (`switchsim.bench.harness`): the file's [physics], its step replaced."""
+    import argparse
+    import importlib
+
+    from switchsim.bench import harness
+
+    parser = argparse.ArgumentParser()
+    importlib.import_module(f"switchsim.bench.{bench}").add_arguments(parser)
+    path = tmp_path / "p.toml"
+    path.write_text("[physics]\ntimestep = 0.004\ncontacts = \"lean\"\n")
+    physics = harness.config_from_args(parser.parse_args(["--config", str(path), "--timestep", "0.008"])).physics
+    assert (physics.timestep, physics.contacts) == (0.008, "lean")
+    assert harness.physics_from_args(parser.parse_args([])) is None  # Neither: the bench's own model.
+    assert harness.config_from_args(parser.parse_args([])).physics == config.PhysicsConfig()
