@@ -22,11 +22,14 @@ import numpy as np
 
 from arena.dimensions import wrap_angle
 from controllers.head import HeadTracker, clip_head
+from controllers.walk import HEAD_LOWER, HEAD_UPPER
 from perception.ball_estimate import robot_frame_from_trunk
 from perception.camera_geometry import head_camera_in_trunk
 
 STAND_TRUNK_HEIGHT = 0.1226  # Metres: the trunk's height when standing (models/ers7/README.md, measured).
 AIM_STEPS = 4  # Correction steps: 4 leave the point within a few pixels of the middle (measured, 0.22-3 m).
+# The tilt's and the pan's limits as floats, for clipping between the steps (as `clip_head` does).
+_TILT_LIMITS, _PAN_LIMITS = ((float(HEAD_LOWER[k]), float(HEAD_UPPER[k])) for k in (0, 1))
 
 
 class CentringHeadTracker(HeadTracker):
@@ -72,9 +75,11 @@ class CentringHeadTracker(HeadTracker):
         for _ in range(AIM_STEPS):
             # The point in the camera's frame (x along the optical axis, y left, z up): turn the pan
             # and the tilt by the angles it lies off the axis.
-            in_camera = trunk.compose(head_camera_in_trunk(tilt, pan, 0.0)).inverse().apply(target)
-            depth = max(float(in_camera[0]), 1e-3)
-            pan += math.atan2(float(in_camera[1]), depth)
-            tilt += math.atan2(float(in_camera[2]), math.hypot(depth, float(in_camera[1])))
-            tilt, pan = (float(v) for v in clip_head((tilt, wrap_angle(pan), 0.0))[:2])
+            cx, cy, cz = trunk.compose(head_camera_in_trunk(tilt, pan, 0.0)).inverse().apply(target).tolist()
+            depth = max(cx, 1e-3)
+            pan += math.atan2(cy, depth)
+            tilt += math.atan2(cz, math.hypot(depth, cy))
+            # `clip_head` on two floats: max, then min, as np.maximum and np.minimum do.
+            tilt = min(max(tilt, _TILT_LIMITS[0]), _TILT_LIMITS[1])
+            pan = min(max(wrap_angle(pan), _PAN_LIMITS[0]), _PAN_LIMITS[1])
         return clip_head((tilt, pan, 0.0))
