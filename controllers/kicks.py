@@ -127,8 +127,9 @@ def _frame(duration: float, q: np.ndarray, ease: float = 0.6) -> Keyframe:
 # --- The kicks, as functions of the few numbers the sweep varies -----------------------------------
 
 
-def push_kick(side: int = 1, lead: float = 0.03, hind_rot: float = -0.6, hind_knee: float = 0.6,
-              back_rot: float = -0.5, back_knee: float = -0.4, swing: float = 0.6, knee: float = 1.6) -> Kick:
+def push_kick(side: int = 1, lead: float = 0.048, hind_rot: float = -0.65, hind_knee: float = 0.95,
+              back_rot: float = -0.65, back_knee: float = -0.2, swing: float = 0.65, knee: float = 2.1,
+              load_rot: float = 0.75, load_knee: float = 1.1, wind_up: float = 0.20) -> Kick:
     """The two-paw push, meeting the ball with the left (`side` = 1) or the right (-1) forepaw.
 
     Both forelegs swing forward together while the hind legs throw the trunk forward, so the
@@ -143,16 +144,25 @@ def push_kick(side: int = 1, lead: float = 0.03, hind_rot: float = -0.6, hind_kn
         back_rot, back_knee: the forelegs' wind-up (radians): drawn back, elbows straight.
         swing, knee: the forelegs at the end of the strike: rotator forward, elbow flexed, which
             swings the forepaw forward fastest (both joints add to the paw's speed).
+        load_rot, load_knee: the hind legs during the wind-up (radians): paws a little forward and
+            the legs straighter than standing, so the push that follows has a longer stroke.
+        wind_up: seconds of the wind-up.
+
+    The numbers (docs/kicks.md, "How the push kick's numbers were chosen"): a local random
+    search around the first version's, in the match's world, five ball spots within the
+    tolerance per candidate; the chosen one moves the trunk forward at the strike (the hind
+    push's longer stroke) and flexes the elbows fully (2.1 rad of the knee's 2.13), which
+    turns the forearm's swing into the paw's forward speed late, as the paw meets the ball.
     """
     s = 1 if side >= 0 else -1
     abd_in = float(joint_limits().of(["fl_abductor"])[0][0])  # Forepaws inward as far as they go: one meets the ball's centre.
-    wind = _pose(front_rot=back_rot, front_knee=back_knee, front_abd=abd_in)
+    wind = _pose(front_rot=back_rot, front_knee=back_knee, front_abd=abd_in, hind_rot=load_rot, hind_knee=load_knee)
     push = _pose(front_rot=back_rot, front_knee=back_knee, front_abd=abd_in, hind_rot=hind_rot, hind_knee=hind_knee)
     hit = _pose(front_rot=swing, front_knee=knee, front_abd=abd_in, hind_rot=hind_rot, hind_knee=hind_knee)
-    keys = (_frame(0.20, wind, ease=0.4), _frame(lead, push, ease=0.02), _frame(0.15, hit, ease=0.02),
+    keys = (_frame(wind_up, wind, ease=0.4), _frame(lead, push, ease=0.02), _frame(0.15, hit, ease=0.02),
             _frame(0.15, hit), _frame(0.40, _pose(front_rot=0.2, front_knee=1.0)), _frame(0.40, STAND))
     return Kick(f"push_{'left' if s > 0 else 'right'}", keys, ball_spot=(0.17, s * 0.045),
-                spot_tolerance=(0.015, 0.012), direction=s * math.radians(5.0))
+                spot_tolerance=(0.015, 0.012), direction=s * math.radians(0.0))
 
 
 def side_kick(side: int = 1, rot: float = 0.3, knee: float = 1.2, sweep: float = 1.5, turn: float = 0.0) -> Kick:
