@@ -41,6 +41,8 @@ ESCAPE_COOLDOWN = 2.0  # Seconds of dribbling after a grab that turned away from
 GRAB_HOLD_LIMIT = 2.4  # Seconds from the trap to the release's start: the release (0.5 s) ends before 3 s.
 GRAB_TURN_RATE = 1.5  # rad/s while turning with the ball.
 ALIGNED = math.radians(8.0)  # A heading this close to the wanted one counts as aligned for a kick.
+KICK_SETTLE = 0.25  # Seconds the robot stands at the kick's spot before kicking: the push was tuned from a standing
+# robot, and started from the walk's last stride it sent the ball up to 20 deg off (switchsim bench kick, striker rows).
 SEARCH_TURN_RATE = 1.0  # rad/s without a ball, as `controllers.role_skills.SEARCH_TURN_RATE`.
 
 
@@ -155,6 +157,7 @@ class ChoosingStriker:
         self._since = 0.0
         self._cooldown_until = -math.inf
         self._pending: kicks.Kick | None = None
+        self._ready_since = math.nan  # When the set-up last became ready (NaN: not ready).
         self.head: np.ndarray | None = None  # Head targets the brain must use instead of its own, or None.
         self.counts = {name: 0 for name in ("push", "side", "grab")}
 
@@ -196,7 +199,12 @@ class ChoosingStriker:
         if self.option != "dribble":
             command, ready = self.options[self.option].step(si, self.kick, self.aim)
             if not ready:
+                self._ready_since = math.nan
                 return command, target
+            if math.isnan(self._ready_since):
+                self._ready_since = t
+            if t - self._ready_since < KICK_SETTLE:
+                return STOP, target  # Stand still at the spot first: the kick was measured from a standing robot.
             self._pending = self.kick
             self.counts["push" if self.kick.name.startswith("push") else "side"] += 1
             self.option, self.kick = "dribble", None
