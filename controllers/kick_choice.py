@@ -40,8 +40,10 @@ class ChoiceParams:
     """Thresholds of `choose`. Metres, radians.
 
     Attributes:
-        kick_range: the ball nearer the aim than this may be kicked (a push
-            rolls ~1.8 m, `switchsim bench kick`; one that stops short is followed).
+        kick_range: the ball nearer the aim than this may be kicked. The push rolls ~2.6 m
+            (`switchsim bench kick`) but its direction spreads (p90 7-8 deg) and the striker's
+            set-up adds its own: at 2.2 m, 7 of 10 from 2 m went in, at 1.5 m 10 of 10 (the
+            striker dribbles nearer first; `switchsim bench kick --seed 0`, N = 10 per distance).
         reach: the ball nearer the trunk centre than this counts as at the robot's feet.
         aim_tolerance: |angle| between the robot's heading and the ball-to-goal
             direction within which a forward kick is taken.
@@ -57,7 +59,7 @@ class ChoiceParams:
         escape_angle: with every aim blocked, the grab turns this far off the goal's direction.
     """
 
-    kick_range: float = 2.2
+    kick_range: float = 1.5
     reach: float = 0.30
     aim_tolerance: float = math.radians(12.0)
     side_angle: float = math.radians(75.0)
