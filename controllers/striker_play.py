@@ -43,6 +43,7 @@ GRAB_TURN_RATE = 1.5  # rad/s while turning with the ball.
 ALIGNED = math.radians(8.0)  # A heading this close to the wanted one counts as aligned for a kick.
 KICK_SETTLE = 0.25  # Seconds the robot stands at the kick's spot before kicking: the push was tuned from a standing
 # robot, and started from the walk's last stride it sent the ball up to 20 deg off (switchsim bench kick, striker rows).
+SPOT_SMOOTHING = 0.2  # Per brain period (32 ms): a low-pass of ~0.14 s; it cuts 2-cm white pose noise to ~0.7 cm.
 SEARCH_TURN_RATE = 1.0  # rad/s without a ball, as `controllers.role_skills.SEARCH_TURN_RATE`.
 
 
@@ -51,12 +52,21 @@ class KickSetup:
 
     `step` returns (command, ready): ready when the ball is within the kick's
     spot tolerance and the heading within `ALIGNED` of the one that sends the
-    ball (in the kick's measured direction) at the goal.
+    ball (in the kick's measured direction) at the goal. The test reads the
+    ball's place and the heading error low-passed (`SPOT_SMOOTHING`), not one
+    period's: a brain's own pose is noisy (2 cm under `global` perception's
+    `noisy` localisation, against a spot tolerance of 1.2-1.5 cm), and the
+    raw test was then true only now and then, in any pose near the spot.
+    `reset` forgets the filter (a new set-up).
     """
 
     def __init__(self):
         self._goto = skills.GoToParams(max_speed=0.25, far_distance=0.25, gain=2.0, min_speed=0.05,
                                        turn_gain=3.0)
+        self.reset()
+
+    def reset(self) -> None:
+        self._smooth: np.ndarray | None = None  # Low-passed (ball x, ball y in the robot's frame, heading error).
 
     def step(self, inp: skills.SkillInput, kick: kicks.Kick, goal: tuple[float, float]) -> tuple[WalkCommand, bool]:
         bx, by = inp.ball
@@ -65,9 +75,11 @@ class KickSetup:
         sx, sy = kick.ball_spot
         target = (bx - (c * sx - s * sy), by - (s * sx + c * sy), heading)
         rx, ry = skills.to_robot_frame(inp.pose, (bx, by))
+        now = np.array([rx, ry, wrap_angle(heading - inp.pose[2])])
+        self._smooth = now if self._smooth is None else self._smooth + SPOT_SMOOTHING * (now - self._smooth)
+        rx, ry, err = self._smooth
         dx, dy = kick.spot_tolerance
-        ready = (abs(rx - sx) <= dx and abs(ry - sy) <= dy
-                 and abs(wrap_angle(heading - inp.pose[2])) <= ALIGNED)
+        ready = abs(rx - sx) <= dx and abs(ry - sy) <= dy and abs(err) <= ALIGNED
         if ready:
             return STOP, True
         return skills.go_to_command(inp.pose, target, self._goto), False
@@ -87,6 +99,7 @@ class GrabTurn:
         self.reset()
 
     def reset(self) -> None:
+        self.setup.reset()
         self.state = "approach"
         self.since = 0.0
         self.motion: kicks.Kick | None = None
@@ -194,6 +207,8 @@ class ChoosingStriker:
                     grab.reset()
                 else:
                     self.kick = self._kick_for(wanted, inp.pose, ball)
+                    self.options[wanted].reset()
+                    self._ready_since = math.nan
         if self.option == "grab":
             return self._grab(si, grab, t), target
         if self.option != "dribble":

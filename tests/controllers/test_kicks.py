@@ -13,7 +13,8 @@ from arena.dimensions import DEFAULT_FIELD
 from controllers import kicks
 from controllers.kick_choice import ChoiceParams, Situation, choose, path_blocked
 from controllers.skills import SkillInput
-from controllers.striker_play import GRAB_HOLD_LIMIT, ChoosingStriker, GrabTurn
+from controllers.striker_play import GRAB_HOLD_LIMIT, KICK_SETTLE, ChoosingStriker, GrabTurn
+from controllers.walk import STOP
 from models.ers7 import constants as c
 from switchsim.referee import BALL_HOLDING_TIME
 
@@ -62,13 +63,14 @@ def test_far_ball_is_dribbled():
 
 
 def test_aligned_ball_within_range_is_kicked_and_out_of_range_dribbled():
-    assert choose(Situation((1.0, 0.0, 0.0), (1.17, 0.0), GOAL)) == "kick"
+    assert choose(Situation((1.5, 0.0, 0.0), (1.67, 0.0), GOAL)) == "kick"  # 1.03 m from the goal.
+    assert choose(Situation((0.8, 0.0, 0.0), (0.97, 0.0), GOAL)) == "dribble"  # 1.7 m: beyond kick_range.
     assert choose(Situation((-1.5, 0.0, 0.0), (-1.33, 0.0), GOAL)) == "dribble"  # 4 m from the goal.
 
 
 def test_only_a_robot_in_the_cone_changes_the_kick():
-    assert choose(Situation((1.0, 0.0, 0.0), (1.17, 0.0), GOAL, others=[(2.0, 0.9)])) == "kick"
-    assert choose(Situation((1.0, 0.0, 0.0), (1.17, 0.0), GOAL, others=[(0.5, 0.0)])) == "kick"  # Behind.
+    assert choose(Situation((1.5, 0.0, 0.0), (1.67, 0.0), GOAL, others=[(2.2, 0.9)])) == "kick"
+    assert choose(Situation((1.5, 0.0, 0.0), (1.67, 0.0), GOAL, others=[(1.0, 0.0)])) == "kick"  # Behind.
 
 
 def test_facing_away_is_a_grab_and_a_goal_to_the_side_a_side_kick():
@@ -106,16 +108,65 @@ def test_the_striker_asks_for_a_push_once_the_ball_is_at_its_spot():
     striker = ChoosingStriker(DEFAULT_FIELD)
     kick = kicks.KICKS["push_left"]
     heading = -kick.direction  # The push's measured direction then points at the goal's centre.
-    bx, by = 1.0, 0.0
+    bx, by = 1.5, 0.0
     heading = math.atan2(GOAL[1] - by, GOAL[0] - bx) - kick.direction
     sx, sy = kick.ball_spot
     pose = (bx - (math.cos(heading) * sx - math.sin(heading) * sy),
             by - (math.sin(heading) * sx + math.cos(heading) * sy), heading)
-    striker.act(_Inp(pose, (bx, by), 0.0))
-    striker.act(_Inp(pose, (bx, by), 0.032))
+    t = 0.0
+    while t < KICK_SETTLE:  # At the spot, it first stands still for KICK_SETTLE.
+        command, _ = striker.act(_Inp(pose, (bx, by), t))
+        assert striker.take_motion() is None and command == STOP
+        t += 0.032
+    striker.act(_Inp(pose, (bx, by), t))
     asked = striker.take_motion()
     assert asked is kick
     assert striker.take_motion() is None  # Handed over once.
+
+
+def _at_push_spot(bx=1.5, by=0.0):
+    kick = kicks.KICKS["push_left"]
+    heading = math.atan2(GOAL[1] - by, GOAL[0] - bx) - kick.direction
+    sx, sy = kick.ball_spot
+    return kick, (bx - (math.cos(heading) * sx - math.sin(heading) * sy),
+                  by - (math.sin(heading) * sx + math.cos(heading) * sy), heading)
+
+
+def test_the_striker_restarts_its_settle_when_the_ball_leaves_the_spot():
+    striker = ChoosingStriker(DEFAULT_FIELD)
+    kick, pose = _at_push_spot()
+    t, period = 0.0, 0.032
+    for _ in range(3):
+        striker.act(_Inp(pose, (1.5, 0.0), t))
+        t += period
+    for _ in range(4):  # The ball rolls 0.15 m off the spot: not ready, the wait starts again.
+        striker.act(_Inp(pose, (1.65, 0.0), t))
+        assert striker.take_motion() is None
+        t += period
+    back = t
+    while t < back + 2.0:
+        striker.act(_Inp(pose, (1.5, 0.0), t))
+        if striker.take_motion() is not None:
+            break
+        t += period
+    assert back + KICK_SETTLE <= t < back + 1.0
+
+
+def test_the_striker_still_kicks_with_a_noisy_pose():
+    # Under `global` perception a brain's pose has 2 cm / 0.02 rad of white noise (MatchConfig): more than the
+    # push's spot tolerance. The set-up's low-pass must still let the kick come, and soon.
+    rng = np.random.default_rng(3)
+    striker = ChoosingStriker(DEFAULT_FIELD)
+    kick, (x, y, h) = _at_push_spot()
+    t = 0.0
+    while t < 1.5:
+        noisy = (x + rng.normal(0, 0.02), y + rng.normal(0, 0.02), h + rng.normal(0, 0.02))
+        striker.act(_Inp(noisy, (1.5, 0.0), t))
+        asked = striker.take_motion()
+        if asked is not None:
+            break
+        t += 0.032
+    assert asked is not None and asked.name.startswith("push") and t < 1.0
 
 
 def test_the_grab_releases_before_the_holding_limit():
@@ -149,7 +200,7 @@ def test_push_kick_moves_the_ball_by_contact_only(sim):
     from switchsim.bench.kick import kick_trial
     kick = kicks.KICKS["push_left"]
     hit = kick_trial(sim, kick, kick.ball_spot)
-    assert hit["touched"] and hit["speed"] > 1.0 and hit["rolled"] > 1.0
+    assert hit["touched"] and hit["speed"] >= 1.5 and hit["rolled"] > 1.5  # Issue 16's target: >= 1.5 m/s.
     assert abs(math.degrees(hit["direction"] - kick.direction)) < 15
     missed = kick_trial(sim, kick, (kick.ball_spot[0] + 0.6, kick.ball_spot[1]))
     assert not missed["touched"] and missed["speed"] == 0.0 and missed["rolled"] < 1e-6
