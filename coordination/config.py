@@ -139,6 +139,11 @@ class CoordinationConfig:
             before one robot while the others say they lost it). The wait is kept for what
             it is for: near ties and rows not yet updated after the ball moved.
         confirm_fresh_s: seconds; see `confirm_margin`.
+        confirm_given_up: with `confirm_s`: a change of the striker that follows the striker giving the
+            ball up is taken at once, without the wait: the striker that no longer sees the ball itself
+            yields at once, and a robot offered striker takes it at once when no teammate's row claims
+            the role with a ball it saw itself (`WorldModel._given_up`). The wait is kept for swaps
+            between robots that both see the ball, the open-play flicker it is for.
         supersede_range: metres (0 = off): a robot's own ball belief that it has not
             confirmed for `supersede_after` gives way to a teammate's sighting made after
             its own last one, farther than `fusion_gate` from it, by a teammate at most
@@ -184,6 +189,7 @@ class CoordinationConfig:
     decide_on: str = DECIDE_EVERY_MESSAGE
     confirm_margin: float = 0.0
     confirm_fresh_s: float = 0.3
+    confirm_given_up: bool = False
     supersede_range: float = 1.0
     supersede_after: float = 0.2
     centring_tracker: bool = True
@@ -202,7 +208,7 @@ class CoordinationConfig:
             raise ValueError(f"{owner}.decide_on: unknown value {self.decide_on!r}; "
                              f"valid values: {', '.join(DECIDE_ON)}")
         for name in ("team_ball_distance", "own_role_as_sent", "age_heard_rows", "own_row_delayed",
-                     "centring_tracker", "search_glances", "gaze_give_up"):
+                     "confirm_given_up", "centring_tracker", "search_glances", "gaze_give_up"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{owner}.{name} must be true or false, got {getattr(self, name)!r}")
         for name in ("w_distance", "w_angle", "rec", "supporter_side_deadband", "striker_hold_bonus", "confirm_s",

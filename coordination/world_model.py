@@ -347,7 +347,8 @@ class WorldModel:
         self.last_assignment = allocate(rows, self.config, self.field)
         proposed = self.last_assignment[self.player]
         wait = self.config.confirm_s
-        if wait > 0.0 and self.role is not None and proposed is not self.role and not self._clear_striker(rows, proposed):
+        if (wait > 0.0 and self.role is not None and proposed is not self.role
+                and not self._clear_striker(rows, proposed) and not self._given_up(now, rows, proposed)):
             if self._pending is not proposed:
                 self._pending, self._pending_since = proposed, now
             if now - self._pending_since < wait - _TIME_EPS:
@@ -355,6 +356,23 @@ class WorldModel:
         self._pending = None
         self.role = proposed
         return self.role
+
+    def _given_up(self, now: float, rows: list[RobotInput], proposed: Role) -> bool:
+        """Whether a change to or from striker follows the striker giving the ball up, so it is taken
+        without `confirm_s`'s wait (`confirm_given_up`): this robot, the striker, no longer sees the
+        ball itself; or it is offered striker and no teammate's row claims the role with a ball it
+        saw itself within `ball_seen_timeout`. A swap between two robots that both see the ball
+        (the marginal case the wait is for) still waits; so do defender/supporter swaps."""
+        cfg = self.config
+        if not cfg.confirm_given_up:
+            return False
+        if self.role is Role.STRIKER:
+            return not self._own_age(now) <= cfg.ball_seen_timeout
+        if proposed is not Role.STRIKER:
+            return False
+        # A team-ball row's age is inf in `_row_ages` (`robot_inputs`): it saw no ball itself.
+        return not any(r.role is Role.STRIKER and self._row_ages.get(r.player, math.inf) <= cfg.ball_seen_timeout
+                       for r in rows if r.player != self.player)
 
     def _clear_striker(self, rows: list[RobotInput], proposed: Role) -> bool:
         """Whether a change to or from striker is clear enough to take without `confirm_s`'s wait

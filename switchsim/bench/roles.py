@@ -76,6 +76,9 @@ VARIANTS: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     "switch-confirm": ("switch", {"confirm_s": 0.25}),
     # As switch-confirm, but a clear and fresh change of striker (by `confirm_margin`) is taken at once.
     "switch-confirm-margin": ("switch", {"confirm_s": 0.25, "confirm_margin": 0.3}),
+    # As switch-confirm, but a change that follows the striker giving the ball up (it lost the ball;
+    # nobody else claims it with a ball of its own) is taken at once (`confirm_given_up`).
+    "switch-confirm-given-up": ("switch", {"confirm_s": 0.25, "confirm_given_up": True}),
     # A heard row stands as it was sent until its robot times out (`teammate_timeout`), instead of
     # ageing its ball by the time since it was sent: with a bursty radio the silence is not news.
     "switch-stand-rows": ("switch", {"age_heard_rows": False}),

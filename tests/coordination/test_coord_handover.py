@@ -91,3 +91,40 @@ def test_a_near_tie_still_waits():
     wm.ingest(heard(3, 0.25, pose=(0.0, 1.0, 0.0), ball=(0.5, 0.9), role=D), now=0.25)
     assert wm.last_assignment.get(2) in (S, None)
     assert wm.decide(0.25) is S  # Not clear: the wait applies.
+
+
+# --- confirm_given_up ----------------------------------------------------------------------------
+
+def test_a_striker_that_lost_the_ball_yields_at_once():
+    cfg = CoordinationConfig(confirm_s=0.25, confirm_given_up=True)
+    wm = _held_team(cfg, near_ball=(-0.92, 0.8))
+    assert wm.decide(0.25) is not S  # Player 2 no longer sees the ball itself: no wait.
+
+
+def test_a_robot_offered_striker_takes_it_at_once_when_the_striker_gave_the_ball_up():
+    cfg = CoordinationConfig(confirm_s=0.25, confirm_given_up=True)
+    wm = WorldModel("blue", 3, cfg)
+    wm.update_own(0.0, (-1.2, 0.8, 0.0), ball=(-0.9, 0.8))
+    wm.make_message(0.0)
+    # Player 2 claims striker but says it lost its own ball (a team-ball row).
+    wm.ingest(heard(2, 0.05, pose=(-1.0, -0.5, 0.0), ball=(-0.9, 0.8), role=S, team_ball=True), now=0.05)
+    wm.role = D
+    assert wm.decide(0.05) is S
+
+
+def test_a_robot_offered_striker_waits_while_the_striker_still_sees_the_ball():
+    cfg = CoordinationConfig(confirm_s=0.25, confirm_given_up=True)
+    wm = WorldModel("blue", 3, cfg)
+    wm.update_own(0.0, (-1.2, 0.8, 0.0), ball=(-0.9, 0.8))
+    wm.make_message(0.0)
+    # Player 2 claims striker and sees the ball itself, from farther: a marginal swap, so it waits.
+    wm.ingest(heard(2, 0.05, pose=(-1.0, -0.5, 0.0), ball=(-0.9, 0.8), role=S), now=0.05)
+    wm.role = D
+    assert wm.decide(0.05) is D
+    assert wm.decide(0.35) is S  # After the wait.
+
+
+def test_given_up_is_off_by_default():
+    cfg = CoordinationConfig(confirm_s=0.25)
+    wm = _held_team(cfg, near_ball=(-0.92, 0.8))
+    assert wm.decide(0.25) is S
