@@ -144,6 +144,14 @@ class CoordinationConfig:
             yields at once, and a robot offered striker takes it at once when no teammate's row claims
             the role with a ball it saw itself (`WorldModel._given_up`). The wait is kept for swaps
             between robots that both see the ball, the open-play flicker it is for.
+        striker_claim: an explicit striker claim with a tie-break (beyond the paper): a robot the
+            allocation makes striker while a teammate still claims the role in a message sent after
+            its own claim should have reached that teammate (the teammate did not hear it: a loss
+            burst) leaves the role to the older claim (ties: the lower player number) for as long as
+            that teammate's run of claims lasts (`WorldModel._defer_to_claim`). With no loss the
+            holder hears the claim and yields within `claim_grace_s`, so nothing changes.
+        claim_grace_s: seconds, on top of twice the running estimate of the radio's delay: how long
+            after its own claim went out a robot waits for a claimant's messages to show it heard.
         supersede_range: metres (0 = off): a robot's own ball belief that it has not
             confirmed for `supersede_after` gives way to a teammate's sighting made after
             its own last one, farther than `fusion_gate` from it, by a teammate at most
@@ -190,6 +198,8 @@ class CoordinationConfig:
     confirm_margin: float = 0.0
     confirm_fresh_s: float = 0.3
     confirm_given_up: bool = False
+    striker_claim: bool = False
+    claim_grace_s: float = 0.05
     supersede_range: float = 1.0
     supersede_after: float = 0.2
     centring_tracker: bool = True
@@ -208,11 +218,11 @@ class CoordinationConfig:
             raise ValueError(f"{owner}.decide_on: unknown value {self.decide_on!r}; "
                              f"valid values: {', '.join(DECIDE_ON)}")
         for name in ("team_ball_distance", "own_role_as_sent", "age_heard_rows", "own_row_delayed",
-                     "confirm_given_up", "centring_tracker", "search_glances", "gaze_give_up"):
+                     "confirm_given_up", "striker_claim", "centring_tracker", "search_glances", "gaze_give_up"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{owner}.{name} must be true or false, got {getattr(self, name)!r}")
         for name in ("w_distance", "w_angle", "rec", "supporter_side_deadband", "striker_hold_bonus", "confirm_s",
-                     "supersede_range", "supersede_after", "confirm_margin", "confirm_fresh_s"):
+                     "supersede_range", "supersede_after", "confirm_margin", "confirm_fresh_s", "claim_grace_s"):
             _check_number(owner, name, getattr(self, name))
         for name in ("lost_ball_distance", "ball_seen_timeout", "teammate_timeout", "message_rate_hz",
                      "ball_age_tau", "goalkeeper_distance", "fusion_gate"):

@@ -93,6 +93,9 @@ def fuse_ball(estimates: Iterable[tuple[Point, float, float]], timeout: float, t
 class _Heard:
     message: CoordinationMessage
     received_at: float
+    # Send time of the first message of the sender's current run of striker claims, as heard
+    # (None while its newest message claims no striker): how long it has held the role.
+    claim_since: float | None = None
 
 
 def _newer(a: CoordinationMessage, b: CoordinationMessage) -> bool:
@@ -149,6 +152,8 @@ class WorldModel:
         self._refuted: tuple[float, Point] | None = None  # (game time, point): the ball was seen not to be there.
         self._pending_since = 0.0
         self._row_ages: dict[int, float] = {}  # Ball age of each row of the last `robot_inputs`, by player.
+        self._claim_since: float | None = None  # Send time of its first message of its current striker claim.
+        self._deferred: tuple[int, float] | None = None  # (player, claim_since): a claim it defers to.
 
     # --- own state -------------------------------------------------------------------------------
 
@@ -211,6 +216,10 @@ class WorldModel:
                 ball_confidence=conf, ball_distance=distance, role=self.role, team_ball=team_ball,
                 pose_std=self._own_pose_std[0], heading_std=self._own_pose_std[1])
         self._seq = (self._seq + 1) % (1 << 32)
+        if self.role is not Role.STRIKER:
+            self._claim_since = None
+        elif self._claim_since is None:
+            self._claim_since = now
         # Its own row is the message as teammates decode it (float32 on the wire), so that a
         # near-tie cannot fall one way here and the other way there.
         self._last_sent = decode(encode(msg))
@@ -224,7 +233,10 @@ class WorldModel:
         prev = self._heard.get(message.sender)
         if prev is not None and not _newer(message, prev.message):
             return False
-        self._heard[message.sender] = _Heard(message, now)
+        claim = None
+        if message.role is Role.STRIKER:
+            claim = prev.claim_since if prev is not None and prev.claim_since is not None else message.send_time
+        self._heard[message.sender] = _Heard(message, now, claim)
         # The radio delays this robot's messages about as much as its teammates': learn by how much.
         late = max(0.0, now - message.send_time)
         self._delay += _DELAY_GAIN * (min(late, _DELAY_MAX) - self._delay)
@@ -346,6 +358,14 @@ class WorldModel:
         rows = self.robot_inputs(now)
         self.last_assignment = allocate(rows, self.config, self.field)
         proposed = self.last_assignment[self.player]
+        if proposed is Role.STRIKER:
+            q = self._defer_to_claim(now)
+            if q is not None and q in self.last_assignment:
+                # The claimant keeps the striker role; this robot takes the one the allocation gave it.
+                proposed = self.last_assignment[q]
+                self.last_assignment = {**self.last_assignment, q: Role.STRIKER, self.player: proposed}
+        else:
+            self._deferred = None
         wait = self.config.confirm_s
         if (wait > 0.0 and self.role is not None and proposed is not self.role
                 and not self._clear_striker(rows, proposed) and not self._given_up(now, rows, proposed)):
@@ -356,6 +376,34 @@ class WorldModel:
         self._pending = None
         self.role = proposed
         return self.role
+
+    def _defer_to_claim(self, now: float) -> int | None:
+        """The teammate whose striker claim this robot defers to (`striker_claim`), or None.
+
+        A teammate claims striker in a message sent at least the radio's delay (twice the running
+        estimate, plus `claim_grace_s`) after this robot's own claim went out: it has not heard
+        this robot's claim, so the two would both play striker until it does. The older claim
+        keeps the role (ties: the lower player number); the younger one defers for as long as
+        that run of claims lasts, and takes the role the allocation gave the claimant. A robot
+        that has not claimed yet defers to a run of claims it already deferred to.
+        """
+        cfg = self.config
+        if not cfg.striker_claim:
+            return None
+        grace = 2.0 * self._delay + cfg.claim_grace_s
+        mine = self._claim_since
+        for q, h in sorted(self._heard.items()):
+            if h.claim_since is None or h.received_at < now - cfg.teammate_timeout:
+                continue
+            if self._deferred == (q, h.claim_since):
+                return q  # Still the same run of claims.
+            if mine is None or h.message.send_time <= mine + grace:
+                continue  # It may not have heard this robot's claim yet.
+            if (h.claim_since, q) < (mine, self.player):
+                self._deferred = (q, h.claim_since)
+                return q
+        self._deferred = None
+        return None
 
     def _given_up(self, now: float, rows: list[RobotInput], proposed: Role) -> bool:
         """Whether a change to or from striker follows the striker giving the ball up, so it is taken
