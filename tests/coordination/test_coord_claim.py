@@ -1,0 +1,88 @@
+"""The explicit striker claim with its tie-break (`striker_claim`): a robot made striker while the
+holder, deaf to it (a loss burst), still claims the role leaves it to the older claim; with no loss
+nothing changes; two robots that hear each other never both give the role up."""
+
+import math
+
+import pytest
+
+from coordination.config import CoordinationConfig
+from coordination.messages import CoordinationMessage
+from coordination.roles import Role
+from coordination.world_model import WorldModel
+
+S, D = Role.STRIKER, Role.DEFENDER
+BALL = (0.0, 0.0)
+
+
+def msg(sender, t, pose, role, ball=BALL):
+    dist = math.hypot(ball[0] - pose[0], ball[1] - pose[1])
+    return CoordinationMessage(team="blue", sender=sender, seq=int(round(t * 5)), send_time=t, pose=pose, ball=ball,
+                               ball_age=0.0, ball_confidence=1.0, ball_distance=dist, role=role)
+
+
+def _taker(cfg):
+    """Player 3, 0.3 m from the ball, hears player 2 (2 m away) claiming striker since t = 0."""
+    wm = WorldModel("blue", 3, cfg)
+    wm.role = D
+    wm.ingest(msg(2, 0.0, (-2.0, 0.0, 0.0), S), now=0.01)
+    wm.ingest(msg(2, 0.2, (-2.0, 0.0, 0.0), S), now=0.21)
+    wm.update_own(0.4, (-0.3, 0.0, 0.0), ball=BALL)
+    wm.make_message(0.4)  # Still a defender in this message.
+    assert wm.decide(0.4) is S  # The allocation makes it striker: it takes the role...
+    wm.update_own(0.6, (-0.3, 0.0, 0.0), ball=BALL)
+    wm.make_message(0.6)  # ...and claims it from 0.6.
+    return wm
+
+
+def test_a_holder_that_heard_the_claim_yields_and_the_taker_keeps_the_role():
+    wm = _taker(CoordinationConfig(striker_claim=True))
+    wm.ingest(msg(2, 0.8, (-2.0, 0.0, 0.0), D), now=0.81)
+    assert wm.decide(0.81) is S
+
+
+def test_a_taker_defers_to_a_holder_that_keeps_claiming_after_its_claim_went_out():
+    wm = _taker(CoordinationConfig(striker_claim=True))
+    wm.ingest(msg(2, 0.8, (-2.0, 0.0, 0.0), S), now=0.81)  # Sent 0.2 s after the claim: it did not hear.
+    assert wm.decide(0.81) is D
+    assert wm.last_assignment[2] is S and list(wm.last_assignment.values()).count(S) == 1
+    wm.update_own(1.0, (-0.3, 0.0, 0.0), ball=BALL)
+    wm.make_message(1.0)
+    wm.ingest(msg(2, 1.0, (-2.0, 0.0, 0.0), S), now=1.01)
+    assert wm.decide(1.01) is D  # The same run of claims: it still defers.
+    wm.ingest(msg(2, 1.2, (-2.0, 0.0, 0.0), D), now=1.21)  # The holder heard at last and gave it up.
+    assert wm.decide(1.21) is S
+
+
+def test_a_claim_sent_before_the_taker_s_claim_could_arrive_is_not_deferred_to():
+    wm = _taker(CoordinationConfig(striker_claim=True))
+    wm.ingest(msg(2, 0.61, (-2.0, 0.0, 0.0), S), now=0.62)  # Within the grace: it may not have heard yet.
+    assert wm.decide(0.62) is S
+
+
+def test_without_the_option_both_play_striker():
+    wm = _taker(CoordinationConfig())
+    wm.ingest(msg(2, 0.8, (-2.0, 0.0, 0.0), S), now=0.81)
+    assert wm.decide(0.81) is S
+
+
+@pytest.mark.parametrize("start2, start3", [(0.0, 0.6), (0.6, 0.0), (0.4, 0.4), (0.2, 0.8)])
+def test_two_claimants_that_hear_each_other_never_both_give_the_role_up(start2, start3):
+    """Each robot's own (newer) row makes it the striker, and it hears the other claim since the time
+    given, in a message sent after its own claim plus the grace: exactly one of them defers (the
+    younger claim; equal claims: the higher player number)."""
+    cfg = CoordinationConfig(striker_claim=True)
+    roles = {}
+    for me, other, mine, theirs in ((2, 3, start2, start3), (3, 2, start3, start2)):
+        wm = WorldModel("blue", me, cfg)
+        wm.role = S
+        wm.update_own(mine, (-0.3, 0.0, 0.0), ball=BALL)
+        wm.make_message(mine)  # Its claim goes out at `mine`, 0.3 m from the ball...
+        wm.update_own(1.9, (-0.3, 0.0, 0.0), ball=BALL)
+        wm.make_message(1.9)  # ...and still at 1.9.
+        wm.ingest(msg(other, theirs, (-0.5, 0.0, 0.0), S), now=theirs + 0.01)
+        wm.ingest(msg(other, 2.0, (-0.5, 0.0, 0.0), S), now=2.01)  # The other, 0.5 m away, still claims.
+        roles[me] = wm.decide(2.01)
+    assert list(roles.values()).count(S) == 1
+    younger = max((start2, 2), (start3, 3))[1]
+    assert roles[younger] is D
