@@ -152,6 +152,8 @@ class CoordinationConfig:
             holder hears the claim and yields within `claim_grace_s`, so nothing changes.
         claim_grace_s: seconds, on top of twice the running estimate of the radio's delay: how long
             after its own claim went out a robot waits for a claimant's messages to show it heard.
+        claim_deaf_s: seconds: the holder of the older claim defers to a younger claim still made this
+            long after the grace: the younger claimant does not hear it (two rounds at 5 Hz).
         supersede_range: metres (0 = off): a robot's own ball belief that it has not
             confirmed for `supersede_after` gives way to a teammate's sighting made after
             its own last one, farther than `fusion_gate` from it, by a teammate at most
@@ -200,6 +202,7 @@ class CoordinationConfig:
     confirm_given_up: bool = False
     striker_claim: bool = False
     claim_grace_s: float = 0.05
+    claim_deaf_s: float = 0.4
     supersede_range: float = 1.0
     supersede_after: float = 0.2
     centring_tracker: bool = True
@@ -222,7 +225,8 @@ class CoordinationConfig:
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{owner}.{name} must be true or false, got {getattr(self, name)!r}")
         for name in ("w_distance", "w_angle", "rec", "supporter_side_deadband", "striker_hold_bonus", "confirm_s",
-                     "supersede_range", "supersede_after", "confirm_margin", "confirm_fresh_s", "claim_grace_s"):
+                     "supersede_range", "supersede_after", "confirm_margin", "confirm_fresh_s", "claim_grace_s",
+                     "claim_deaf_s"):
             _check_number(owner, name, getattr(self, name))
         for name in ("lost_ball_distance", "ball_seen_timeout", "teammate_timeout", "message_rate_hz",
                      "ball_age_tau", "goalkeeper_distance", "fusion_gate"):

@@ -385,7 +385,10 @@ class WorldModel:
         this robot's claim, so the two would both play striker until it does. The older claim
         keeps the role (ties: the lower player number); the younger one defers for as long as
         that run of claims lasts, and takes the role the allocation gave the claimant. A robot
-        that has not claimed yet defers to a run of claims it already deferred to.
+        that has not claimed yet defers to a run of claims it already deferred to. The older
+        claimant defers too when the younger one still claims `claim_deaf_s` later: that robot
+        does not hear it, and only the one that hears can settle it. Two robots that hear each
+        other never both defer: the younger one gives up first, and its next message ends the run.
         """
         cfg = self.config
         if not cfg.striker_claim:
@@ -399,7 +402,11 @@ class WorldModel:
                 return q  # Still the same run of claims.
             if mine is None or h.message.send_time <= mine + grace:
                 continue  # It may not have heard this robot's claim yet.
-            if (h.claim_since, q) < (mine, self.player):
+            older = (h.claim_since, q) < (mine, self.player)
+            # A younger claim still made `claim_deaf_s` after it could have heard this one's: its
+            # robot does not hear this one (the older claimant would wait for it forever).
+            deaf = h.message.send_time > max(mine, h.claim_since) + grace + cfg.claim_deaf_s
+            if older or deaf:
                 self._deferred = (q, h.claim_since)
                 return q
         self._deferred = None

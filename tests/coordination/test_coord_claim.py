@@ -66,23 +66,33 @@ def test_without_the_option_both_play_striker():
     assert wm.decide(0.81) is S
 
 
+def _claimant(me, mine, other, theirs, last):
+    """Player `me` claims striker since `mine` (its own row 0.3 m from the ball); it hears `other`
+    (0.5 m from the ball) claim since `theirs`, last in a message sent at `last`."""
+    wm = WorldModel("blue", me, CoordinationConfig(striker_claim=True))
+    wm.role = S
+    wm.update_own(mine, (-0.3, 0.0, 0.0), ball=BALL)
+    wm.make_message(mine)
+    wm.update_own(last - 0.05, (-0.3, 0.0, 0.0), ball=BALL)
+    wm.make_message(last - 0.05)
+    wm.ingest(msg(other, theirs, (-0.5, 0.0, 0.0), S), now=theirs + 0.01)
+    wm.ingest(msg(other, last, (-0.5, 0.0, 0.0), S), now=last + 0.01)
+    return wm.decide(last + 0.01)
+
+
 @pytest.mark.parametrize("start2, start3", [(0.0, 0.6), (0.6, 0.0), (0.4, 0.4), (0.2, 0.8)])
 def test_two_claimants_that_hear_each_other_never_both_give_the_role_up(start2, start3):
-    """Each robot's own (newer) row makes it the striker, and it hears the other claim since the time
-    given, in a message sent after its own claim plus the grace: exactly one of them defers (the
-    younger claim; equal claims: the higher player number)."""
-    cfg = CoordinationConfig(striker_claim=True)
-    roles = {}
-    for me, other, mine, theirs in ((2, 3, start2, start3), (3, 2, start3, start2)):
-        wm = WorldModel("blue", me, cfg)
-        wm.role = S
-        wm.update_own(mine, (-0.3, 0.0, 0.0), ball=BALL)
-        wm.make_message(mine)  # Its claim goes out at `mine`, 0.3 m from the ball...
-        wm.update_own(1.9, (-0.3, 0.0, 0.0), ball=BALL)
-        wm.make_message(1.9)  # ...and still at 1.9.
-        wm.ingest(msg(other, theirs, (-0.5, 0.0, 0.0), S), now=theirs + 0.01)
-        wm.ingest(msg(other, 2.0, (-0.5, 0.0, 0.0), S), now=2.01)  # The other, 0.5 m away, still claims.
-        roles[me] = wm.decide(2.01)
+    """Each robot's own row makes it the striker, and each hears the other still claim 0.3 s after
+    the younger claim began (past the grace, within `claim_deaf_s`): only the younger one defers
+    (equal claims: the higher player number)."""
+    last = max(start2, start3) + 0.3
+    roles = {2: _claimant(2, start2, 3, start3, last), 3: _claimant(3, start3, 2, start2, last)}
     assert list(roles.values()).count(S) == 1
     younger = max((start2, 2), (start3, 3))[1]
     assert roles[younger] is D
+
+
+def test_the_older_claimant_defers_to_a_younger_one_that_does_not_hear_it():
+    """The younger claimant still claims 1 s after its claim began: it is deaf to the older one."""
+    assert _claimant(2, 0.0, 3, 0.6, 0.6 + 0.3) is S  # Within claim_deaf_s: the older keeps it.
+    assert _claimant(2, 0.0, 3, 0.6, 1.6) is D
