@@ -82,6 +82,11 @@ VARIANTS: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     # A heard row stands as it was sent until its robot times out (`teammate_timeout`), instead of
     # ageing its ball by the time since it was sent: with a bursty radio the silence is not news.
     "switch-stand-rows": ("switch", {"age_heard_rows": False}),
+    # The radio fixes (docs/coordination.md, "The bursty radio"): a heard row stands as sent and its
+    # robot stays in the allocation for 4 s (a burst of 8 lost messages at 5 Hz is 1.6 s, and bursts
+    # are geometric: a fifth of them last over 3 s), plus the explicit striker claim with its tie-break.
+    "switch-long-rows": ("switch", {"age_heard_rows": False, "teammate_timeout": 4.0}),
+    "switch-claim": ("switch", {"age_heard_rows": False, "teammate_timeout": 4.0, "striker_claim": True}),
     # The world-model fixes off: a robot that looked away says "lost", own row with the role held now.
     "switch-raw": ("switch", {"team_ball_distance": False, "own_role_as_sent": False}),
     # The head behaviours off (`[coordination] centring_tracker`, `search_glances`, `gaze_give_up`),
