@@ -81,8 +81,10 @@ class CoordinationConfig:
         ball_seen_timeout: age (s) after which a robot's own ball estimate counts
             as lost.
         teammate_timeout: a teammate unheard for longer than this (s) leaves the
-            allocation (penalised, dead); it rejoins when heard again. 1.5 s is
-            7 missed rounds at 5 Hz: rare with 30 % independent loss.
+            allocation (penalised, dead); it rejoins when heard again. 4 s, chosen by
+            the sweep 1.5 / 2.5 / 4 s under the bursty radio (docs/coordination.md,
+            "The bursty radio"): 1.5 s is 7 missed rounds at 5 Hz, rare with 30 %
+            independent loss but shorter than a third of the bursts of 8.
         message_rate_hz: how often each robot broadcasts (paper: 5 Hz).
         ball_age_tau: time constant (s) of the age weighting in the shared-ball
             fusion: an estimate's weight is confidence · exp(−age / tau).
@@ -98,13 +100,15 @@ class CoordinationConfig:
             now, on top of REC — B-Human's stability bonus for the current role
             holder. It steadies only the role that touches the ball and lets
             defender and supporter swap at the paper's REC.
-        confirm_s: an option beyond the paper (0 = off): seconds a robot waits,
+        confirm_s: an option beyond the paper (0 = off; 0.25 s by default, chosen by the
+            sweep 0 / 0.1 / 0.25 / 0.4 s in docs/coordination.md, "Open-play flicker
+            against the 1-s handover"): seconds a robot waits,
             the allocation offering it the same new role all along, before it
             takes that role. The team's messages go out spread over the 0.2-s
             round, so right after the ball moves a robot decides on some rows that
             are new and some that are not; a wait of one round lets the rest arrive
             instead of acting on the mix (an explicit claim, confirmed).
-        age_heard_rows: a row of the utility matrix counts its ball as seen as long
+        age_heard_rows: (off by default since the bursty-radio sweep) a row of the utility matrix counts its ball as seen as long
             ago as its message said plus the time since it was sent, so a robot
             unheard for `ball_seen_timeout` counts `lost_ball_distance`. False: as
             its message said only; the row stands until `teammate_timeout`. (With
@@ -144,7 +148,7 @@ class CoordinationConfig:
             yields at once, and a robot offered striker takes it at once when no teammate's row claims
             the role with a ball it saw itself (`WorldModel._given_up`). The wait is kept for swaps
             between robots that both see the ball, the open-play flicker it is for.
-        striker_claim: an explicit striker claim with a tie-break (beyond the paper): a robot the
+        striker_claim: (on by default) an explicit striker claim with a tie-break (beyond the paper): a robot the
             allocation makes striker while a teammate still claims the role in a message sent after
             its own claim should have reached that teammate (the teammate did not hear it: a loss
             burst) leaves the role to the older claim (ties: the lower player number) for as long as
@@ -183,15 +187,15 @@ class CoordinationConfig:
     rec: float = 0.6
     lost_ball_distance: float = 10.0
     ball_seen_timeout: float = 2.0
-    teammate_timeout: float = 1.5
+    teammate_timeout: float = 4.0
     message_rate_hz: float = 5.0
     ball_age_tau: float = 1.0
     static_roles: tuple[str, ...] = ("striker", "defender", "supporter")
     supporter_side_deadband: float = 0.2
     goalkeeper_distance: float = 0.25
     striker_hold_bonus: float = 0.0
-    confirm_s: float = 0.0
-    age_heard_rows: bool = True
+    confirm_s: float = 0.25
+    age_heard_rows: bool = False
     own_row_delayed: bool = False
     fusion_gate: float = 0.5
     team_ball_distance: bool = True
@@ -200,7 +204,7 @@ class CoordinationConfig:
     confirm_margin: float = 0.0
     confirm_fresh_s: float = 0.3
     confirm_given_up: bool = False
-    striker_claim: bool = False
+    striker_claim: bool = True
     claim_grace_s: float = 0.05
     claim_deaf_s: float = 0.4
     supersede_range: float = 1.0

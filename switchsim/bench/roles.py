@@ -66,38 +66,46 @@ RADIOS: Mapping[str, Mapping[str, float]] = {
 
 # Variants: (strategy, [coordination] overrides). "switch" is the paper's algorithm with this
 # repository's defaults; the others each add one named, measured option (`coordination.config`).
+# The defaults (`coordination.config`) include the radio fixes and `confirm_s` = 0.25 s, chosen by
+# the sweeps in docs/coordination.md; "switch-plain" is the paper's plain greedy switch as it was
+# before them (no wait, rows aged by the time since sending, a 1.5-s timeout, no claim).
+PLAIN = {"confirm_s": 0.0, "age_heard_rows": True, "teammate_timeout": 1.5, "striker_claim": False}
 VARIANTS: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     "switch": ("switch", {}),
+    "switch-plain": ("switch", PLAIN),
+    # The defaults without the wait, and without the radio fixes.
+    "switch-no-confirm": ("switch", {"confirm_s": 0.0}),
+    "switch-short-rows": ("switch", {"age_heard_rows": True, "teammate_timeout": 1.5, "striker_claim": False}),
     # Decide only on its own 5 Hz send round, not again on every message heard.
-    "switch-own-round": ("switch", {"decide_on": "own_round"}),
+    "switch-own-round": ("switch", {**PLAIN, "decide_on": "own_round"}),
     # B-Human's stability bonus for the current striker, on top of REC.
-    "switch-hold": ("switch", {"striker_hold_bonus": 0.6}),
+    "switch-hold": ("switch", {**PLAIN, "striker_hold_bonus": 0.6}),
     # Take a new role only after the allocation has offered it for one message round (0.25 s).
-    "switch-confirm": ("switch", {"confirm_s": 0.25}),
+    "switch-confirm": ("switch", {**PLAIN, "confirm_s": 0.25}),
     # As switch-confirm, but a clear and fresh change of striker (by `confirm_margin`) is taken at once.
-    "switch-confirm-margin": ("switch", {"confirm_s": 0.25, "confirm_margin": 0.3}),
+    "switch-confirm-margin": ("switch", {**PLAIN, "confirm_s": 0.25, "confirm_margin": 0.3}),
     # As switch-confirm, but a change that follows the striker giving the ball up (it lost the ball;
     # nobody else claims it with a ball of its own) is taken at once (`confirm_given_up`).
-    "switch-confirm-given-up": ("switch", {"confirm_s": 0.25, "confirm_given_up": True}),
+    "switch-confirm-given-up": ("switch", {**PLAIN, "confirm_s": 0.25, "confirm_given_up": True}),
     # A heard row stands as it was sent until its robot times out (`teammate_timeout`), instead of
     # ageing its ball by the time since it was sent: with a bursty radio the silence is not news.
-    "switch-stand-rows": ("switch", {"age_heard_rows": False}),
+    "switch-stand-rows": ("switch", {**PLAIN, "age_heard_rows": False}),
     # The radio fixes (docs/coordination.md, "The bursty radio"): a heard row stands as sent and its
     # robot stays in the allocation for 4 s (a burst of 8 lost messages at 5 Hz is 1.6 s, and bursts
-    # are geometric: a fifth of them last over 3 s), plus the explicit striker claim with its tie-break.
-    "switch-long-rows": ("switch", {"age_heard_rows": False, "teammate_timeout": 4.0}),
-    "switch-claim": ("switch", {"age_heard_rows": False, "teammate_timeout": 4.0, "striker_claim": True}),
+    # are geometric: a third outlast 1.6 s, one in seven 3 s), plus the explicit striker claim with its tie-break.
+    "switch-long-rows": ("switch", {**PLAIN, "age_heard_rows": False, "teammate_timeout": 4.0}),
+    "switch-claim": ("switch", {**PLAIN, "age_heard_rows": False, "teammate_timeout": 4.0, "striker_claim": True}),
     # The world-model fixes off: a robot that looked away says "lost", own row with the role held now.
-    "switch-raw": ("switch", {"team_ball_distance": False, "own_role_as_sent": False}),
+    "switch-raw": ("switch", {**PLAIN, "team_ball_distance": False, "own_role_as_sent": False}),
     # The head behaviours off (`[coordination] centring_tracker`, `search_glances`, `gaze_give_up`),
     # one at a time and all three, to tell which one changes open play.
-    "switch-plain-tracker": ("switch", {"centring_tracker": False}),
-    "switch-no-glances": ("switch", {"search_glances": False}),
-    "switch-no-gaze-give-up": ("switch", {"gaze_give_up": False}),
-    "switch-head-off": ("switch", {"centring_tracker": False, "search_glances": False, "gaze_give_up": False}),
+    "switch-plain-tracker": ("switch", {**PLAIN, "centring_tracker": False}),
+    "switch-no-glances": ("switch", {**PLAIN, "search_glances": False}),
+    "switch-no-gaze-give-up": ("switch", {**PLAIN, "gaze_give_up": False}),
+    "switch-head-off": ("switch", {**PLAIN, "centring_tracker": False, "search_glances": False, "gaze_give_up": False}),
     "noswitch": ("noswitch", {}),
 }
-DEFAULT_VARIANTS = ("switch", "switch-own-round", "switch-hold", "switch-confirm", "noswitch")
+DEFAULT_VARIANTS = ("switch", "switch-plain", "switch-own-round", "switch-hold", "switch-confirm", "noswitch")
 
 PERCEPTIONS = ("global", "camera")
 

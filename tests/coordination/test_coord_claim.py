@@ -36,13 +36,13 @@ def _taker(cfg):
 
 
 def test_a_holder_that_heard_the_claim_yields_and_the_taker_keeps_the_role():
-    wm = _taker(CoordinationConfig(striker_claim=True))
+    wm = _taker(CoordinationConfig(striker_claim=True, confirm_s=0.0))
     wm.ingest(msg(2, 0.8, (-2.0, 0.0, 0.0), D), now=0.81)
     assert wm.decide(0.81) is S
 
 
 def test_a_taker_defers_to_a_holder_that_keeps_claiming_after_its_claim_went_out():
-    wm = _taker(CoordinationConfig(striker_claim=True))
+    wm = _taker(CoordinationConfig(striker_claim=True, confirm_s=0.0))
     wm.ingest(msg(2, 0.8, (-2.0, 0.0, 0.0), S), now=0.81)  # Sent 0.2 s after the claim: it did not hear.
     assert wm.decide(0.81) is D
     assert wm.last_assignment[2] is S and list(wm.last_assignment.values()).count(S) == 1
@@ -55,13 +55,13 @@ def test_a_taker_defers_to_a_holder_that_keeps_claiming_after_its_claim_went_out
 
 
 def test_a_claim_sent_before_the_taker_s_claim_could_arrive_is_not_deferred_to():
-    wm = _taker(CoordinationConfig(striker_claim=True))
+    wm = _taker(CoordinationConfig(striker_claim=True, confirm_s=0.0))
     wm.ingest(msg(2, 0.61, (-2.0, 0.0, 0.0), S), now=0.62)  # Within the grace: it may not have heard yet.
     assert wm.decide(0.62) is S
 
 
 def test_without_the_option_both_play_striker():
-    wm = _taker(CoordinationConfig())
+    wm = _taker(CoordinationConfig(striker_claim=False, confirm_s=0.0))
     wm.ingest(msg(2, 0.8, (-2.0, 0.0, 0.0), S), now=0.81)
     assert wm.decide(0.81) is S
 
@@ -69,7 +69,7 @@ def test_without_the_option_both_play_striker():
 def _claimant(me, mine, other, theirs, last):
     """Player `me` claims striker since `mine` (its own row 0.3 m from the ball); it hears `other`
     (0.5 m from the ball) claim since `theirs`, last in a message sent at `last`."""
-    wm = WorldModel("blue", me, CoordinationConfig(striker_claim=True))
+    wm = WorldModel("blue", me, CoordinationConfig(striker_claim=True, confirm_s=0.0))
     wm.role = S
     wm.update_own(mine, (-0.3, 0.0, 0.0), ball=BALL)
     wm.make_message(mine)

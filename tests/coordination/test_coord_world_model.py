@@ -12,7 +12,10 @@ from coordination.radio import Radio
 from coordination.roles import Role
 from coordination.world_model import SharedBall, WorldModel, fuse_ball
 
-CFG = CoordinationConfig(rec=0.3)  # The numbers below were worked out with REC = 0.3 m.
+# The paper's plain switch (no confirmation wait, no radio fixes: the defaults before issue 13's
+# third round); the numbers below were worked out with REC = 0.3 m.
+PLAIN = dict(confirm_s=0.0, age_heard_rows=True, teammate_timeout=1.5, striker_claim=False)
+CFG = CoordinationConfig(rec=0.3, **PLAIN)
 S, D, P, G = Role.STRIKER, Role.DEFENDER, Role.SUPPORTER, Role.GOALKEEPER
 
 
@@ -41,7 +44,7 @@ def test_ingest_keeps_the_newest_and_ignores_own_and_foreign():
 
 
 def test_unheard_teammate_leaves_the_allocation_and_comes_back():
-    wm = WorldModel("blue", 3)
+    wm = WorldModel("blue", 3, CFG)  # teammate_timeout 1.5 s.
     wm.update_own(0.0, (-1.0, 1.0, 0.0), ball=(0.0, 0.0))
     wm.ingest(heard(2, 0.0, pose=(-0.2, 0.0, 0.0), role=S), now=0.0)  # 2 is at the ball.
     assert wm.active_players(1.4) == (2, 3)
@@ -60,7 +63,7 @@ def test_unheard_teammate_leaves_the_allocation_and_comes_back():
 
 
 def test_lost_ball_teammate_gets_the_large_distance():
-    wm = WorldModel("blue", 2)
+    wm = WorldModel("blue", 2, CFG)  # Heard rows aged by the time since sending.
     wm.update_own(10.0, (0.0, 0.0, 0.0), ball=(1.0, 0.0))
     wm.ingest(heard(3, 10.0, ball=(0.5, 0.0), age=CFG.ball_seen_timeout - 0.1, pose=(0.4, 0.0, 0.0)), now=10.0)
     wm.ingest(heard(4, 10.0, ball=None, pose=(0.9, 0.0, 0.0)), now=10.0)
@@ -279,3 +282,44 @@ def test_a_refuted_spot_drops_older_teammate_sightings_there():
     assert wm.shared_ball(5.0) is None
     wm.ingest(heard(3, 5.2, ball=(1.0, 0.0), age=0.0), now=5.2)  # Seen there again, after.
     assert wm.shared_ball(5.2) is not None
+
+
+# --- the radio fixes: long rows and the striker claim (docs/coordination.md, "The bursty radio") ---
+
+RADIO_FIXES = dict(age_heard_rows=False, teammate_timeout=4.0, striker_claim=True)
+BURST40 = RadioConfig(loss=0.4, burst_length=8.0, latency_s=0.15, jitter_s=0.1)
+
+
+@pytest.mark.parametrize("confirm_s", [0.0, 0.25])
+def test_with_the_radio_fixes_a_still_scene_does_not_flicker(confirm_s):
+    team = Team(cfg=CFG.replace(confirm_s=confirm_s, **RADIO_FIXES))
+    settled = _settled(team)
+    assert strikers(settled) == [2]
+    rng = np.random.default_rng(11)
+    assert all(team.round(_jitter(rng)) == settled for _ in range(100))
+
+
+def _one_striker_share(cfg, seed):
+    team = Team(cfg=cfg, radio_cfg=BURST40, seed=seed)
+    rng = np.random.default_rng(seed)
+    ball, one = BALL_NEAR_2_AND_3, 0
+    for k in range(400):
+        if k % 25 == 0:  # The ball is moved every 5 s, so the striker role has to change hands.
+            ball = (rng.uniform(-2, 2), rng.uniform(-1.5, 1.5))
+        one += len(strikers(team.round(ball))) == 1
+    return one / 400
+
+
+def test_the_defaults_are_the_radio_fixes():
+    cfg = CoordinationConfig()
+    assert {k: getattr(cfg, k) for k in RADIO_FIXES} == RADIO_FIXES
+
+
+def test_with_the_radio_fixes_a_bursty_radio_keeps_one_striker_more_often():
+    """80 s of rounds over the issue's bursty radio, the ball moved every 5 s: the long rows and the
+    striker claim keep exactly one believed striker in more rounds than the plain world model.
+    (In this toy team the gain is small, 0.82 → 0.84 of the rounds over seeds 0 1; in matches it is
+    76 → 94 %: docs/coordination.md, "The bursty radio".)"""
+    plain = [_one_striker_share(CFG, seed) for seed in (0, 1)]
+    fixed = [_one_striker_share(CFG.replace(**RADIO_FIXES), seed) for seed in (0, 1)]
+    assert sum(fixed) > sum(plain)
