@@ -22,7 +22,8 @@ from coordination.positions import ideal_pose
 from coordination.radio import Radio, RadioCounters
 from coordination.roles import GOALKEEPER_PLAYER, Role
 from coordination.utilities import RobotInput, utility, utility_rows
-from coordination.world_model import SharedBall, WorldModel, fuse_ball
+from coordination.shared_ball import SharedBall, fuse_ball
+from coordination.world_model import WorldModel
 
 __all__ = [
     "ANGLE_FACING", "ANGLE_GOAL_ALIGNMENT", "CoordinationConfig", "CoordinationMessage", "CorruptMessageError",

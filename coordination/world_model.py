@@ -21,7 +21,6 @@ from __future__ import annotations
 import collections
 import dataclasses
 import math
-from typing import Iterable
 
 from arena.dimensions import DEFAULT_FIELD, FieldDimensions
 from coordination.allocation import Assignment, allocate
@@ -30,6 +29,8 @@ from coordination.messages import CoordinationMessage, decode, encode
 from coordination.positions import ideal_pose, supporter_side
 from coordination.roles import Role, check_player
 from coordination.roles import FIELD_ROLES
+from coordination.shared_ball import SharedBall, fuse_ball, pose_trust
+from coordination.striker_claim import claimant
 from coordination.utilities import Point, Pose, RobotInput, effective_ball_distance, utility
 
 _SEQ_HALF = 1 << 31  # Serial-number arithmetic on uint32 sequence numbers.
@@ -37,70 +38,6 @@ _TIME_EPS = 1e-9  # Seconds; slack when comparing scheduled game times.
 _SENT_KEPT = 8  # Own messages kept for the delayed own row: 1.6 s at 5 Hz.
 _DELAY_GAIN = 0.1  # Weight of each heard message in the running delivery-delay estimate.
 _DELAY_MAX = 1.0  # Seconds: a message later than this says more about loss than about delay.
-
-
-@dataclasses.dataclass(frozen=True, slots=True)
-class SharedBall:
-    """The team's fused ball estimate, as one robot's model holds it.
-
-    Attributes:
-        position: (x, y) in the team frame.
-        age: age (s) of the youngest estimate that went into it.
-        confidence: 1 − Π(1 − w_i) over the fused estimates' weights, in [0, 1].
-        sources: how many estimates were fused.
-    """
-
-    position: Point
-    age: float
-    confidence: float
-    sources: int
-
-
-def fuse_ball(estimates: Iterable[tuple[Point, float, float]], timeout: float, tau: float,
-              gate: float = math.inf) -> SharedBall | None:
-    """Fuse (position, age, confidence) estimates into one; None when none is usable.
-
-    Weight of an estimate: confidence · exp(−age / tau); estimates older than
-    `timeout` or with no confidence are left out, and so are those farther than
-    `gate` metres from the youngest one: after the ball was moved (kicked, put
-    back by the referee) the older sightings are of where it was, and averaging
-    them in would put the team's ball where it never was.
-    """
-    usable = [(xy, age, conf) for xy, age, conf in estimates if 0.0 <= age <= timeout and conf > 0.0]
-    if not usable:
-        return None
-    anchor = min(usable, key=lambda e: e[1])[0]
-    sw = swx = swy = 0.0
-    miss = 1.0
-    youngest = math.inf
-    n = 0
-    for (x, y), age, conf in usable:
-        if math.hypot(x - anchor[0], y - anchor[1]) > gate:
-            continue
-        w = conf * math.exp(-age / tau)
-        sw += w
-        swx += w * x
-        swy += w * y
-        miss *= 1.0 - min(w, 1.0)
-        youngest = min(youngest, age)
-        n += 1
-    if n == 0 or sw <= 0.0:
-        return None
-    return SharedBall((swx / sw, swy / sw), youngest, 1.0 - miss, n)
-
-
-# Metres: a teammate's ball whose field position is this unsure from the sender's own pose error
-# counts half (issue 14's "within 0.3 m" of a localised robot).
-POSE_TRUST_M = 0.3
-
-
-def pose_trust(message: CoordinationMessage) -> float:
-    """How much a teammate's ball counts, in (0, 1], from the self-localisation uncertainty it sent
-    (message v3 `pose_std`, `heading_std`; 0 when not given): its position std and its heading std
-    times its distance to the ball put the ball's field position off by about that much."""
-    distance = message.ball_distance if math.isfinite(message.ball_distance) else 0.0  # inf: unknown.
-    spread = math.hypot(message.pose_std, message.heading_std * distance)
-    return 1.0 / (1.0 + (spread / POSE_TRUST_M) ** 2)
 
 
 @dataclasses.dataclass(slots=True)
@@ -392,39 +329,15 @@ class WorldModel:
         return self.role
 
     def _defer_to_claim(self, now: float) -> int | None:
-        """The teammate whose striker claim this robot defers to (`striker_claim`), or None.
-
-        A teammate claims striker in a message sent at least the radio's delay (twice the running
-        estimate, plus `claim_grace_s`) after this robot's own claim went out: it has not heard
-        this robot's claim, so the two would both play striker until it does. The older claim
-        keeps the role (ties: the lower player number); the younger one defers for as long as
-        that run of claims lasts, and takes the role the allocation gave the claimant. A robot
-        that has not claimed yet defers to a run of claims it already deferred to. The older
-        claimant defers too when the younger one still claims `claim_deaf_s` later: that robot
-        does not hear it, and only the one that hears can settle it. Two robots that hear each
-        other never both defer: the younger one gives up first, and its next message ends the run.
-        """
-        cfg = self.config
-        if not cfg.striker_claim:
+        """The teammate whose striker claim this robot defers to (`striker_claim`), or None:
+        see `striker_claim.claimant`."""
+        if not self.config.striker_claim:
             return None
-        grace = 2.0 * self._delay + cfg.claim_grace_s
-        mine = self._claim_since
-        for q, h in sorted(self._heard.items()):
-            if h.claim_since is None or h.received_at < now - cfg.teammate_timeout:
-                continue
-            if self._deferred == (q, h.claim_since):
-                return q  # Still the same run of claims.
-            if mine is None or h.message.send_time <= mine + grace:
-                continue  # It may not have heard this robot's claim yet.
-            older = (h.claim_since, q) < (mine, self.player)
-            # A younger claim still made `claim_deaf_s` after it could have heard this one's: its
-            # robot does not hear this one (the older claimant would wait for it forever).
-            deaf = h.message.send_time > max(mine, h.claim_since) + grace + cfg.claim_deaf_s
-            if older or deaf:
-                self._deferred = (q, h.claim_since)
-                return q
-        self._deferred = None
-        return None
+        claims = {q: (h.claim_since, h.message.send_time) for q, h in self._heard.items()
+                  if h.claim_since is not None and h.received_at >= now - self.config.teammate_timeout}
+        q, self._deferred = claimant(claims, self.player, self._claim_since, self._deferred,
+                                     2.0 * self._delay + self.config.claim_grace_s, self.config.claim_deaf_s)
+        return q
 
     def _given_up(self, now: float, rows: list[RobotInput], proposed: Role) -> bool:
         """Whether a change to or from striker follows the striker giving the ball up, so it is taken

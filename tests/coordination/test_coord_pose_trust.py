@@ -7,7 +7,8 @@ import math
 from arena.dimensions import DEFAULT_FIELD
 from coordination.config import CoordinationConfig
 from coordination.messages import CoordinationMessage
-from coordination.world_model import WorldModel, pose_trust
+from coordination.shared_ball import pose_trust
+from coordination.world_model import WorldModel
 
 
 def _heard(sender, ball, pose_std=0.0, heading_std=0.0, dist=1.0):

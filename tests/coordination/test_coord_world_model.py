@@ -10,7 +10,8 @@ from coordination.messages import CoordinationMessage
 from coordination.positions import defender_position, striker_target, supporter_position
 from coordination.radio import Radio
 from coordination.roles import Role
-from coordination.world_model import SharedBall, WorldModel, fuse_ball
+from coordination.shared_ball import SharedBall, fuse_ball
+from coordination.world_model import WorldModel
 
 # The paper's plain switch (no confirmation wait, no radio fixes: the defaults before issue 13's
 # third round); the numbers below were worked out with REC = 0.3 m.
