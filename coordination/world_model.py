@@ -320,8 +320,12 @@ class WorldModel:
         wait = self.config.confirm_s
         if (wait > 0.0 and self.role is not None and proposed is not self.role
                 and not self._clear_striker(rows, proposed) and not self._given_up(now, rows, proposed)):
-            if self._pending is not proposed:
-                self._pending, self._pending_since = proposed, now
+            # The wait is for the striker's change: an offer of defender, then supporter, then
+            # defender again is one offer to leave striker (or to stay off it), and its clock runs on.
+            # Restarting it at every other role offered kept a kick-off's three strikers for 1 s.
+            if self._pending is None or (self._pending is Role.STRIKER) != (proposed is Role.STRIKER):
+                self._pending_since = now
+            self._pending = proposed
             if now - self._pending_since < wait - _TIME_EPS:
                 return self.role
         self._pending = None

@@ -128,3 +128,19 @@ def test_given_up_is_off_by_default():
     cfg = CoordinationConfig(confirm_s=0.25)
     wm = _held_team(cfg, near_ball=(-0.92, 0.8))
     assert wm.decide(0.25) is S
+
+
+def test_the_wait_to_leave_striker_runs_on_while_the_offer_changes_between_other_roles(monkeypatch):
+    """`confirm_s` times the striker's change, not each role offered: a striker offered defender,
+    then supporter, then defender again (the allocation's other roles trading places while its
+    rows settle) leaves the role once it has been offered *any* other role for `confirm_s`."""
+    import coordination.world_model as wm_module
+
+    wm = WorldModel("blue", 2, CoordinationConfig(confirm_s=0.25))
+    wm.update_own(0.0, (0.0, 0.0, 0.0), ball=(0.5, 0.0))
+    offers = iter([Role.STRIKER] + [Role.DEFENDER, Role.SUPPORTER] * 10)
+    monkeypatch.setattr(wm_module, "allocate", lambda rows, config, field: {2: next(offers)})
+    assert wm.decide(0.0) is Role.STRIKER
+    roles = [wm.decide(0.1 * k) for k in range(1, 5)]  # Offers: D, S, D, S at 0.1 ... 0.4 s.
+    assert roles[:2] == [Role.STRIKER, Role.STRIKER]  # 0.1 s and 0.2 s: still waiting.
+    assert roles[3] is not Role.STRIKER  # 0.4 s: offered other roles for 0.3 s > confirm_s.

@@ -5,6 +5,7 @@ import pytest
 
 from coordination.roles import Role
 from switchsim import config, match
+from switchsim.bench.roles import PLAIN
 
 
 def _match(**m):
@@ -12,8 +13,11 @@ def _match(**m):
     return match.Match(cfg)
 
 
-def test_switch_gives_one_role_each_and_broadcasts_at_5_hz():
-    m = _match()
+@pytest.mark.parametrize("plain", [False, True], ids=["defaults", "plain-switch"])
+def test_switch_gives_one_role_each_and_broadcasts_at_5_hz(plain):
+    cfg = config.Config().replace(match={"minutes": 1, "perception": "global"},
+                                  coordination=PLAIN if plain else {})
+    m = match.Match(cfg)
     m.play(5.0)
     roles = [a.role for a in m.actions]
     assert roles[0] == Role.GOALKEEPER
@@ -22,8 +26,10 @@ def test_switch_gives_one_role_each_and_broadcasts_at_5_hz():
     assert 4 * 5 * 5 - 4 <= sent <= 4 * 5 * 5 + 4  # Four robots, 5 Hz, 5 s.
     s = m.summary()
     # Only the start-up, before a robot has heard its teammates (alone, it is the striker), may
-    # see two strikers: a tick or a few.
-    assert s["seconds_multiple_strikers"]["blue"] <= 0.1
+    # see two strikers: a tick or a few; with `confirm_s`, the strikers too many also wait that
+    # long before they leave the role (measured: 0.35 s with the defaults' 0.25 s).
+    allowed = 0.1 + cfg.coordination.confirm_s
+    assert s["seconds_multiple_strikers"]["blue"] <= allowed
 
 
 def test_noswitch_makes_every_field_player_a_striker():

@@ -6,6 +6,7 @@ import pytest
 
 from coordination.roles import Role
 from switchsim import cli, match, scenario
+from switchsim.bench.roles import PLAIN
 
 SCENARIOS = pathlib.Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -83,12 +84,20 @@ y = 0.0
     assert _strikers(m) == ["blue/3"]
 
 
-def test_killed_striker_is_replaced_within_two_seconds():
-    cfg = scenario.cfg.Config().replace(match={"minutes": 1, "perception": "global"})
+@pytest.mark.parametrize("plain", [False, True], ids=["defaults", "plain-switch"])
+def test_killed_striker_is_replaced(plain):
+    """A dead striker falls silent: its teammates drop its row after `teammate_timeout` and one
+    of them takes over, within a message round or two (and `confirm_s`) of that. The plain
+    switch's 1.5-s timeout hands over within 2 s; the defaults' 4-s one (chosen for a bursty
+    radio, docs/coordination.md) takes about 4.3 s."""
+    cfg = scenario.cfg.Config().replace(match={"minutes": 1, "perception": "global"},
+                                        coordination=PLAIN if plain else {})
     m = match.Match(cfg)
     m.play(3.0)
     (striker,) = _strikers(m)
     m.kill(m.names.index(striker))
-    m.play(2.0)
+    coord = cfg.coordination
+    limit = 2.0 if plain else coord.teammate_timeout + coord.confirm_s + 0.5
+    m.play(limit)
     alive = _strikers(m)
     assert len(alive) == 1 and alive[0] != striker
