@@ -26,7 +26,8 @@ import numpy as np
 
 from arena.dimensions import FieldDimensions, world_to_team
 from controllers.head import LandmarkGlance
-from localisation.mcl import MCLConfig, MonteCarloLocaliser, PoseEstimate
+from localisation.mcl import MonteCarloLocaliser, PoseEstimate
+from localisation.mcl_config import MCLConfig
 from localisation.odometry import Odometry
 from perception.ball_estimate import camera_in_robot
 from perception.landmark_colours import default_landmark_colours

@@ -9,7 +9,8 @@ docs/localisation.md describes both and the figures `switchsim bench
 localisation` measures.
 """
 
-from localisation.mcl import MCLConfig, MonteCarloLocaliser, PoseEstimate
+from localisation.mcl import MonteCarloLocaliser, PoseEstimate
+from localisation.mcl_config import MCLConfig
 from localisation.odometry import Odometry, OdometryConfig
 
 __all__ = ["MCLConfig", "MonteCarloLocaliser", "Odometry", "OdometryConfig", "PoseEstimate"]

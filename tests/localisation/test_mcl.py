@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from localisation.mcl import MCLConfig, MonteCarloLocaliser
+from localisation.mcl import MonteCarloLocaliser
+from localisation.mcl_config import MCLConfig
 from localisation.odometry import Odometry, OdometryConfig, compose
 from perception.landmarks import LandmarkPercept, landmark_map
 
