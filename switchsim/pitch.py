@@ -97,8 +97,8 @@ class Pitch:
         """Stand robot i at (x, y, heading) (world frame) in its home posture, at rest.
 
         `announced`: the robot is told where it was put, as a league robot knew its kick-off,
-        penalty and return positions from the rules (docs/localisation.md); False for a kidnap or
-        a robot stood up where it lay."""
+        penalty and return positions from the rules (docs/localisation.md); False for a kidnap
+        (`bench localisation`)."""
         self.world.place_robot(self.data, self.robots[i].slot, (x, y, heading))
         if announced:
             self.announced[i] = (float(x), float(y), float(heading))

@@ -21,7 +21,7 @@ def format_summary(summary: dict[str, Any], out_dir=None) -> str:
                        ("seconds_no_striker", "s with no striker"),
                        ("seconds_multiple_strikers", "s with >1 striker"),
                        ("time_to_first_touch_s", "first touch (s)"), ("falls", "falls"),
-                       ("fallen_robot_penalties", "fallen, taken off"), ("referee_stand_ups", "referee stand-ups"),
+                       ("fallen_robot_penalties", "fallen, taken off"),
                        ("penalties", "penalties"), ("messages", "messages"),
                        ("detections", "detections")):
         if key in summary:

@@ -204,8 +204,6 @@ class MatchStats(Hook):
             "defender_mean_jerk": {team: round(self._def_jerk_sum[team] / self._def_jerk_n[team], 2)
                                    if self._def_jerk_n[team] else None for team in teams},
             "falls": self.fall_count,
-            # No rule stands a robot up any more; an event of that kind would be a regression.
-            "referee_stand_ups": len(events.of_type("stand_up")),
             "fallen_robot_penalties": referee.counts["fallen_robot"],
             "ball_outs": len(events.of_type("ball_out")),
             "ball_stuck_restarts": referee.counts["ball_stuck"],

@@ -93,7 +93,6 @@ def test_physics_thread_robots_still_walk_and_play():
     touched = m.stats.figures(m.data.time, m.events, m.names, m.radio, m.referee)
     moved = np.hypot(*(m.world.ball_position(m.data)[:2] - start))
     assert moved > 0.1 or m.score["blue"] > 0, touched
-    assert not m.events.of_type("stand_up")
     m.close()
 
 

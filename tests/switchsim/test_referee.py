@@ -152,7 +152,7 @@ def test_a_robot_still_down_after_the_leagues_time_is_penalised_under_both_rule_
 
 
 def test_a_fallen_robot_in_a_match_is_taken_off_not_stood_up():
-    """A robot held down: after the league's time it leaves the field as a penalty; no stand-up event."""
+    """A robot held down: after the league's time it leaves the field as a penalty (the referee has no stand-up)."""
     m = match.Match(config.Config().replace(match={"minutes": 1, "perception": "global", "rules": "paper"}))
     i = m.names.index("blue/4")
     m.pitch.fallen[i] = True
@@ -163,9 +163,8 @@ def test_a_fallen_robot_in_a_match_is_taken_off_not_stood_up():
     calls = [e for e in m.events.of_type("penalty") if e["offence"] == "fallen_robot"]
     assert [e["robot"] for e in calls] == ["blue/4"] and calls[0]["applied"] is True
     assert m.data.qpos[m.robots[i].root_qpos + 1] > DEFAULT_FIELD.carpet_width / 2  # Off the field.
-    assert not m.events.of_type("stand_up")
     summary = m.summary()
-    assert summary["referee_stand_ups"] == 0 and summary["fallen_robot_penalties"] == 1
+    assert summary["fallen_robot_penalties"] == 1
 
 
 def _walk_into_a_standing_robot(blue: int, red: int, seconds: float = 5.0):
