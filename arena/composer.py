@@ -219,6 +219,9 @@ class World:
         ball_body_id, ball_geom_id: the ball's body and geom.
         home: the robots' standing posture (from the model's `home` keyframe).
         robot_model: what every robot in it is (`models.robot.RobotModel`; the ERS-7).
+        ball_touch_sensors: `sensordata` addresses, one per robot in `robots` order, of the ball's
+            contact sensors: how many contacts the ball has with that robot's body at each physics step
+            (`ball_touch_sensors()`; read every step by the match's stepper).
     """
 
     model: mujoco.MjModel
@@ -232,6 +235,7 @@ class World:
     ball_geom_id: int
     home: HomePosture
     robot_model: RobotModel = ERS7
+    ball_touch_sensors: np.ndarray = dataclasses.field(default_factory=lambda: _frozen([]))
 
     def robot(self, team: Team | str, player: int) -> RobotIndex:
         """The index tables of robot (`team`, `player`); ValueError when it is not in this world."""
@@ -320,6 +324,7 @@ def compose(blue: int, red: int, dims: FieldDimensions = DEFAULT_FIELD, robot: R
     if contacts not in CONTACTS:
         raise ValueError(f"contacts must be one of {CONTACTS}, got {contacts!r}")
     spec, slots = compose_spec(blue, red, dims, robot)
+    add_ball_touch_sensors(spec, slots, robot)
     model = spec.compile()
     if contacts == "lean":
         lean_contacts(model, robot)
@@ -329,7 +334,26 @@ def compose(blue: int, red: int, dims: FieldDimensions = DEFAULT_FIELD, robot: R
             model=model, spec=spec, dims=dims, robots=slots, indices=types.MappingProxyType(indices),
             ball_qpos=int(ball_joint.qposadr[0]), ball_qvel=int(ball_joint.dofadr[0]),
             ball_body_id=model.body(field.BALL_BODY).id, ball_geom_id=model.geom(field.BALL_GEOM).id,
-            home=home_posture(robot), robot_model=robot)
+            home=home_posture(robot), robot_model=robot,
+            ball_touch_sensors=_frozen([int(model.sensor(ball_touch_sensor_name(s)).adr[0]) for s in slots]))
+
+
+def ball_touch_sensor_name(slot: RobotSlot) -> str:
+    """The name of the ball's contact sensor for `slot`'s robot."""
+    return "ball_touch_" + slot.prefix.rstrip("/_")
+
+
+def add_ball_touch_sensors(spec: mujoco.MjSpec, slots: Sequence[RobotSlot], robot: RobotModel = ERS7) -> None:
+    """One MuJoCo contact sensor per robot: the number of contacts between the ball's geom and any geom
+    of that robot's body tree, at each physics step. A touch as short as one step is seen (the rollout
+    returns every step's `sensordata`); the sensor is computed at the position stage, after collision,
+    and changes no dynamics."""
+    found = 1  # `data="found"`: bit 0 of the contact sensor's data spec (MuJoCo's mjtConDataField).
+    for slot in slots:
+        spec.add_sensor(name=ball_touch_sensor_name(slot), type=mujoco.mjtSensor.mjSENS_CONTACT,
+                        objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=field.BALL_GEOM,
+                        reftype=mujoco.mjtObj.mjOBJ_XBODY, refname=slot.name(robot.root_body),
+                        intprm=[found, 0, 1])  # One value: no reduction, num = 1.
 
 
 def _frozen(values: Sequence[int]) -> np.ndarray:

@@ -74,3 +74,47 @@ class Contacts:
             world = data.contact.frame[k].reshape(3, 3).T @ self._force[:3]
             out[i] += world[:2] if self.paw_owner[g2] == i else -world[:2]
         return out
+
+
+class BallTouches:
+    """Which robots touched the ball at each physics step of the last period played.
+
+    Read from the ball's contact sensors (`arena.composer.add_ball_touch_sensors`), one row per
+    physics step, so a hit of a single step counts: the tick's own look (`Contacts.now`) sees only
+    the contacts of one instant a period (one step in 16 by default), and missed about 3 in 4 of
+    the 4-step (8-ms) bounces of the hard ball. The stepper fills it; the stats read it (time to
+    first touch, possession). Row k is the state at `t0 + k * dt` (MuJoCo computes the sensors at
+    the start of each step, before integrating).
+
+    Args:
+      sensors: `sensordata` addresses of the ball's contact sensors, one per robot (`World.ball_touch_sensors`).
+      dt: the physics timestep (s).
+    """
+
+    def __init__(self, sensors, dt: float):
+        self.sensors = np.asarray(sensors, dtype=int)
+        self.dt = float(dt)
+        self.t0 = 0.0
+        self.steps = np.zeros((0, len(self.sensors)), dtype=bool)  # (steps, robots): touching then.
+
+    def record(self, t0: float, sensordata: np.ndarray) -> None:
+        """The period that began at game time `t0`: `sensordata` (steps, nsensordata), one row per step."""
+        self.t0 = float(t0)
+        self.steps = sensordata[:, self.sensors] > 0
+
+    def robots(self) -> set[int]:
+        """The robots that touched the ball at any step of the period."""
+        return set(np.flatnonzero(self.steps.any(axis=0)).tolist())
+
+    def seconds(self, members: np.ndarray) -> float:
+        """Seconds of the period in which any robot of the boolean mask `members` touched the ball."""
+        if not self.steps.size:
+            return 0.0
+        return float(np.count_nonzero(self.steps[:, members].any(axis=1))) * self.dt
+
+    def first(self, since: float) -> float | None:
+        """Game time of the period's first step at or after `since` at which any robot touched the ball."""
+        rows = np.flatnonzero(self.steps.any(axis=1))
+        times = self.t0 + rows * self.dt
+        times = times[times >= since - 1e-9]
+        return float(times[0]) if times.size else None

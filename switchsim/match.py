@@ -85,7 +85,8 @@ class Match:
                                    mc.trace_hz)
         worker = physics_worker or (PhysicsThread() if mc.physics_thread else None)
         self.stepper = PeriodStepper(self.model, self.data, self.robots, self.world.home.ctrl, mc.motion_frames,
-                                     config.control_every, self.trace, self.stopwatch, mc.physics_thread, worker)
+                                     config.control_every, self.trace, self.stopwatch, mc.physics_thread, worker,
+                                     touches=self.pitch.touches)
         self.team = TeamThinking(self.robots, self.brains, self.radio, self.referee.is_penalised, self.pitch.dead,
                                  self.sensors, self.stats, self.stopwatch)
         script = [scenario.script(self.stepper.holds, self.radio, self.referee)] if scenario is not None else []

@@ -19,7 +19,7 @@ import numpy as np
 from arena import composer
 from arena.dimensions import FieldDimensions, Team
 from switchsim import outputs
-from switchsim.contacts import Contacts
+from switchsim.contacts import BallTouches, Contacts
 from switchsim.hooks import Hooks
 from switchsim.stats import robot_name
 
@@ -52,6 +52,9 @@ class Pitch:
         # What the truth says this tick, as `look()` last found it (the referee and the stats share it):
         self.contacts: tuple[set[tuple[int, int]], set[int]] = (set(), set())  # Robot pairs, robots on the ball.
         self.drive = np.zeros((len(self.robots), 2))  # Each robot's drive (N, world frame): `Contacts.drive`.
+        # Every physics step's ball touches in the period just played (the stepper fills it; the stats
+        # read it): a short hit that `contacts` (one instant a period) misses is here.
+        self.touches = BallTouches(world.ball_touch_sensors, self.model.opt.timestep)
         self.fallen = fallen
         self.ended = False  # A scenario's `end`: the match plays no further tick.
         # Placements a robot is told of (the referee's, at poses the rules name), world frame, until

@@ -14,6 +14,7 @@ import numpy as np
 
 from arena.dimensions import GOALKEEPER_PLAYER, Team
 from coordination.roles import Role
+from switchsim.contacts import BallTouches
 from switchsim.hooks import Hook
 
 JERK_SAMPLE_S = 0.1  # Seconds between the defender positions its jerk is computed from.
@@ -72,11 +73,13 @@ class MatchStats(Hook):
 
     def before_step(self, pitch, t: float, actions) -> None:
         """The loop's hook: one tick's figures from the truth (`pitch`) and the actions being played."""
-        self.on_tick(pitch.data, t, actions, pitch.fallen, pitch.contacts)
+        self.on_tick(pitch.data, t, actions, pitch.fallen, pitch.contacts, pitch.touches)
 
     def on_tick(self, data: mujoco.MjData, t: float, actions, fallen: list[bool],
-                contacts: tuple[set[tuple[int, int]], set[int]]) -> None:
-        """Accumulate one tick: `contacts` are (robot pairs touching, robots on the ball) now."""
+                contacts: tuple[set[tuple[int, int]], set[int]], touches: BallTouches | None = None) -> None:
+        """Accumulate one tick: `contacts` are (robot pairs touching, robots on the ball) now;
+        `touches`, the ball's touches at every physics step of the period just played (time to first
+        touch and possession count them; None: they count the robots on the ball now instead)."""
         dt = 0.0 if self._last_t is None else t - self._last_t
         self._last_t = t
         pairs, ball_touch = contacts
@@ -92,7 +95,9 @@ class MatchStats(Hook):
                 self.multi_striker_s[team] += dt
             if any(self._team[i] == team and self._team[j] == team for i, j in pairs):
                 self.teammate_contact_s[team] += dt
-            if any(self._team[i] == team for i in ball_touch):
+            if touches is not None:
+                self.possession_s[team] += touches.seconds(self._team == team)
+            elif any(self._team[i] == team for i in ball_touch):
                 self.possession_s[team] += dt
             field = [r for r in members if r.slot.player != GOALKEEPER_PLAYER]
             if len(field) >= 2:
@@ -102,9 +107,12 @@ class MatchStats(Hook):
                 self._spread_sum[team] += float(d.sum() / (k * (k - 1)))
                 self._spread_n[team] += 1
             self._defender(data, team, members, actions, dt)
-        if ball_touch and self._kickoff_t is not None:
-            self.first_touch.append(round(t - self._kickoff_t, 3))
-            self._kickoff_t = None
+        if self._kickoff_t is not None:
+            # A touch before the restart's placement (at `_kickoff_t`) is not its first touch.
+            touched = (t if ball_touch else None) if touches is None else touches.first(self._kickoff_t)
+            if touched is not None:
+                self.first_touch.append(round(touched - self._kickoff_t, 3))
+                self._kickoff_t = None
         for i, r in enumerate(self.robots):
             a = actions[i]
             role = a.role if a is not None else None

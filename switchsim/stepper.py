@@ -5,8 +5,9 @@ live data: the same numbers as `mj_step` row by row (a test checks it, bit for
 bit), with the GIL released throughout, so with `match.physics_thread` it runs
 on a worker thread (`switchsim.physics_thread`) while the brains think. Trace
 records that fall due inside the period are read back from the states the
-rollout returns. A scenario's hold acts between steps, in Python: then the
-period is stepped tick by tick on this thread.
+rollout returns, and so is every step's sensor data, for the ball's touches
+(`switchsim.contacts.BallTouches`). A scenario's hold acts between steps, in
+Python: then the period is stepped tick by tick on this thread.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import mujoco
 import numpy as np
 from mujoco import rollout as mujoco_rollout
 
+from switchsim.contacts import BallTouches
 from switchsim.hooks import Hook
 from switchsim.physics_thread import InlineWorker, PhysicsThread
 from switchsim.stopwatch import Stopwatch
@@ -85,11 +87,13 @@ class PeriodStepper(Hook):
       stopwatch: the match's stage timings.
       pipelined: frames decided in one period are played in the next.
       worker: runs the rollout beside the brains when pipelined (an `InlineWorker` runs it first).
+      touches: where each period's ball touches go, one row per physics step (None: not kept).
     """
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, robots, home_ctrl: np.ndarray,
                  motion_frames: int, control_every: int, recorder: TraceRecorder, stopwatch: Stopwatch,
-                 pipelined: bool = False, worker: PhysicsThread | InlineWorker | None = None):
+                 pipelined: bool = False, worker: PhysicsThread | InlineWorker | None = None,
+                 touches: BallTouches | None = None):
         self.model, self.data, self.robots, self.home_ctrl = model, data, robots, home_ctrl
         self.control_every = control_every
         self.recorder, self.stopwatch, self.pipelined = recorder, stopwatch, pipelined
@@ -105,6 +109,8 @@ class PeriodStepper(Hook):
         self._warmstart0 = np.empty((1, model.nv))
         self._control = np.empty((1, period_steps, model.nu))
         self._states = np.empty((1, period_steps, n_state))
+        self.touches = touches
+        self._sensordata = np.empty((1, period_steps, model.nsensordata))  # Every step's, for `touches`.
         self._period_seconds = 0.0
         self._trace_data, self._trace_state = mujoco.MjData(model), mujoco.MjData(model)
 
@@ -142,6 +148,7 @@ class PeriodStepper(Hook):
             self.recorder.record(data.time, actions, data, data)
             due = due[1:]
         mujoco.mj_getState(self.model, data, self._state0[0], _FULL_PHYSICS)
+        t0 = data.time
         self._warmstart0[0] = data.qacc_warmstart
         self._control[0].reshape(len(frames), steps, -1)[:] = frames[:, None, :]  # Each row, `steps` times.
         sw.lap("logging")
@@ -155,6 +162,8 @@ class PeriodStepper(Hook):
             self.worker.join()
             sw.lap("physics_wait")
             sw.add("physics", self._period_seconds)
+        if self.touches is not None:
+            self.touches.record(t0, self._sensordata[0])
         for j in due:
             self._record_from_states(j * steps, actions)
         sw.lap("logging")
@@ -178,7 +187,7 @@ class PeriodStepper(Hook):
         self._rollout.rollout([self.model], [self.data], self._state0, self._control,
                               control_spec=mujoco.mjtState.mjSTATE_CTRL, skip_checks=True,
                               nstep=self._control.shape[1], initial_warmstart=self._warmstart0,
-                              state=self._states)
+                              state=self._states, sensordata=self._sensordata)
         self._period_seconds = clock() - t0
 
     def _record_from_states(self, step: int, actions: list) -> None:
@@ -197,6 +206,7 @@ class PeriodStepper(Hook):
     def _play_held(self, frames: np.ndarray, actions: list) -> None:
         """Tick by tick, with the scenario's hold after every physics step."""
         data, model, sw = self.data, self.model, self.stopwatch
+        sensordata, k, t0 = self._sensordata[0], 0, data.time
         sw.start()
         for row in frames:
             if self.recorder.due(data.time):
@@ -205,8 +215,12 @@ class PeriodStepper(Hook):
             data.ctrl[:] = row
             for _ in range(self.control_every):
                 mujoco.mj_step(model, data)
+                sensordata[k] = data.sensordata  # Computed at the step's start, as the rollout's rows.
+                k += 1
                 self.holds.apply()
             sw.lap("physics")
+        if self.touches is not None:
+            self.touches.record(t0, sensordata[:k])
 
     def check_stable(self) -> None:
         """Raise `SimulationError` if the last period raised a MuJoCo warning or left a non-finite state."""

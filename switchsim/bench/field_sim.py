@@ -55,9 +55,9 @@ class FieldSim:
         self.getup = GetUp(self.walk.stand_targets(), control_dt=self.walk.control_dt)
         self.ctrl = self.walk.stand_targets()
         self._others = [s for s in self.world.robots if s != self.slot]
-        ball_geom = self.world.ball_geom_id
-        self._robot_geoms = np.array(self.index.collision_geom_ids)
-        self._ball_geom = ball_geom
+        # The ball's contact sensor for this robot, read at every physics step (`touching_ball`).
+        self._touch_sensor = int(self.world.ball_touch_sensors[self.world.robots.index(self.slot)])
+        self._touched = False
 
     @property
     def control_dt(self) -> float:
@@ -119,14 +119,10 @@ class FieldSim:
         return goal_scored(self.ball, self.dims)
 
     def touching_ball(self) -> bool:
-        """Whether any of the robot's collision geoms touches the ball now."""
-        d = self.data
-        for k in range(d.ncon):
-            g1, g2 = d.contact.geom1[k], d.contact.geom2[k]
-            if (g1 == self._ball_geom and g2 in self._robot_geoms) or (
-                    g2 == self._ball_geom and g1 in self._robot_geoms):
-                return True
-        return False
+        """Whether any of the robot's collision geoms touched the ball at any physics step of the last
+        control tick (the ball's contact sensor, every step: a one-step bounce counts, as in a match's
+        `switchsim.contacts.BallTouches`)."""
+        return self._touched
 
     # --- Driving ----------------------------------------------------------------------------------
 
@@ -134,8 +130,11 @@ class FieldSim:
         """One control tick with these 15 joint targets (a kick's frame)."""
         self.ctrl = np.asarray(targets, dtype=float)
         self.data.ctrl[self.index.ctrl] = self.ctrl
+        touched, sensordata = False, self.data.sensordata
         for _ in range(self.substeps):
             mujoco.mj_step(self.model, self.data)
+            touched = touched or sensordata[self._touch_sensor] > 0
+        self._touched = bool(touched)
 
     def tick(self, command: WalkCommand = STOP, head: np.ndarray | None = None) -> np.ndarray:
         """One control tick of the walk (or the get-up while the robot is down)."""
