@@ -223,6 +223,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def header(args: argparse.Namespace) -> str:
+    """The table's first line: what was played (only the kinds and perceptions asked for)."""
+    parts = [f"seeds {' '.join(map(str, args.seeds))}"]
+    if "open" in args.kinds:
+        parts.append(f"{args.minutes:g} min open play")
+    if "held" in args.kinds:
+        parts.append(f"held windows {args.window:g} s × {len(PLACEMENTS) - 1} placements")
+    parts.append("4 robots")
+    parts.append(f"perception {' '.join(args.perceptions)}")
+    if "camera" in args.perceptions:
+        parts.append(f"camera model {args.camera_model} (camera perception)")
+    return "bench roles: " + ", ".join(parts)
+
+
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
@@ -282,9 +296,7 @@ def run(args: argparse.Namespace) -> int:
     write_plot(out / "roles.png", lines)
     if args.sweep:
         write_sweep_plot(out / "roles-sweep.png", lines, args.sweep[0])
-    print(f"bench roles: seeds {' '.join(map(str, args.seeds))}, {args.minutes:g} min open play, "
-          f"held windows {args.window:g} s × {len(PLACEMENTS) - 1} placements, 4 robots, "
-          f"camera model {args.camera_model} (camera perception)")
+    print(header(args))
     print(format_table(lines))
     print()
     print(format_targets(targets(lines)))

@@ -104,3 +104,14 @@ def test_the_camera_model_reaches_the_match_config():
     assert roles.build_config(job).match.camera_model == "ers7"
     ideal = roles.Job("open", "switch", "camera", "none", 0, 1.0, camera_model="ideal")
     assert roles.build_config(ideal).match.camera_model == "ideal"
+
+
+def test_header_names_only_what_was_played():
+    """The camera model is named only when camera perception is played; held windows only when held."""
+    import argparse
+    parser = argparse.ArgumentParser()
+    roles.add_arguments(parser)
+    glob = roles.header(parser.parse_args(["--perceptions", "global", "--kinds", "open", "--seeds", "0"]))
+    assert "camera model" not in glob and "held windows" not in glob and "perception global" in glob
+    cam = roles.header(parser.parse_args(["--perceptions", "camera", "--kinds", "held", "--camera-model", "ideal"]))
+    assert "camera model ideal" in cam and "held windows 8 s" in cam and "open play" not in cam
