@@ -113,6 +113,14 @@ class LandmarkGlance:
     ball and while it searches for it: the search's scan looks low, at the carpet, and in a match
     (seed 1) showed a landmark in only 7-14 % of frames to a robot that had lost itself.
 
+    A robot that is lost (position std above `scan_std_xy`, heading std above `scan_std_theta`, or
+    evidence below `scan_evidence`) does not aim at one landmark: the estimate that would pick it
+    is wrong by more than the sweep. It scans instead: the pan runs the whole reach, from one side
+    to the other (alternately), level with the beacons, over `scan_s`, at most once every
+    `scan_interval_s`. In a seed-1 match the tail was strikers at the opponent's goal line (x >
+    2.2 m) facing the goal: the beacons behind them, the goal's posts 55-85 degrees to the side;
+    aimed glances from a heading 30-50 degrees off saw a landmark in 0-1 frames of 15 for 30 s.
+
     Args:
       landmarks: [(x, y, z)] points to look at, team frame (a beacon's bands, a post's middle).
       std_xy, std_theta: the uncertainty that calls for a glance, metres and radians.
@@ -122,13 +130,30 @@ class LandmarkGlance:
       interval_s: least seconds from the start of one glance to the start of the next.
       max_pan: radians: only landmarks within this of the heading (the head pan's reach).
       sweep: radians either side of the landmark's direction the glance sweeps (one sine period).
+      scan_std_xy, scan_std_theta, scan_evidence: the uncertainty (m, rad) or evidence that makes a
+        glance a scan.
+      scan_s: seconds of one scan (pan over 2 × `max_pan`: about 2.5 rad/s, under the head
+        tracker's 4 rad/s).
+      scan_interval_s: least seconds from the start of one scan to the start of the next glance.
+      scan_range, scan_z: the scan looks at a point this far (m) and this high (m, a beacon's middle).
     """
 
     def __init__(self, landmarks, std_xy: float = 0.15, std_theta: float = 0.15, glance_s: float = 0.8,
                  interval_s: float = 2.0, max_pan: float = math.radians(85.0), sweep: float = 0.35,
-                 lost_evidence: float = 0.2):
+                 lost_evidence: float = 0.2, scan_std_xy: float = 0.4, scan_std_theta: float = 0.35,
+                 scan_evidence: float = 0.17, scan_s: float = 1.2, scan_interval_s: float = 3.0,
+                 scan_range: float = 2.0, scan_z: float = 0.3):
         if not (glance_s > 0 and interval_s >= glance_s):
             raise ValueError(f"need 0 < glance_s <= interval_s, got {glance_s!r}, {interval_s!r}")
+        if not (scan_s > 0 and scan_interval_s >= scan_s):
+            raise ValueError(f"need 0 < scan_s <= scan_interval_s, got {scan_s!r}, {scan_interval_s!r}")
+        if not (scan_range > 0):
+            raise ValueError(f"scan_range must be positive, got {scan_range!r}")
+        self.scan_std_xy, self.scan_std_theta, self.scan_evidence = scan_std_xy, scan_std_theta, scan_evidence
+        self.scan_s, self.scan_interval_s, self.scan_range, self.scan_z = scan_s, scan_interval_s, scan_range, scan_z
+        self._scan_dir = 1.0  # The next scan's direction (+1: right to left); alternates.
+        self._scanning = False
+        self.scans = 0  # Glances that were scans, in all.
         self.landmarks = [tuple(float(v) for v in p) for p in landmarks]
         self.std_xy, self.std_theta, self.lost_evidence = std_xy, std_theta, lost_evidence
         self.glance_s, self.interval_s, self.max_pan, self.sweep = glance_s, interval_s, max_pan, sweep
@@ -139,7 +164,7 @@ class LandmarkGlance:
         self.glances = 0  # Glances started, in all (the benchmark counts them).
 
     def reset(self) -> None:
-        self._until, self._next, self._target = -math.inf, -math.inf, None
+        self._until, self._next, self._target, self._scanning = -math.inf, -math.inf, None, False
 
     def target(self, t: float, pose, std_xy: float, std_theta: float,
                evidence: float = 1.0) -> tuple[float, float, float] | None:
@@ -149,6 +174,13 @@ class LandmarkGlance:
         sure = std_xy <= self.std_xy and std_theta <= self.std_theta and evidence >= self.lost_evidence
         if t < self._next or sure:
             return None
+        if std_xy > self.scan_std_xy or std_theta > self.scan_std_theta or evidence < self.scan_evidence:
+            self._scanning, self._target = True, None
+            self._start, self._until, self._next = t, t + self.scan_s, t + self.scan_interval_s
+            self._scan_dir = -self._scan_dir
+            self.glances += 1
+            self.scans += 1
+            return self._swept(t, pose)
         best, best_turn = None, math.inf
         for point in self.landmarks:
             turn = abs(wrap_angle(math.atan2(point[1] - pose[1], point[0] - pose[0]) - pose[2]))
@@ -156,13 +188,19 @@ class LandmarkGlance:
                 best, best_turn = point, turn
         if best is None:
             return None
-        self._target, self._until, self._next = best, t + self.glance_s, t + self.interval_s
+        self._target, self._until, self._next, self._scanning = best, t + self.glance_s, t + self.interval_s, False
         self._start = t
         self.glances += 1
         return self._swept(t, pose)
 
     def _swept(self, t: float, pose) -> tuple[float, float, float]:
-        """The target turned about the robot by the sweep's angle now."""
+        """The target turned about the robot by the sweep's angle now (a scan's: the pan's whole reach)."""
+        if self._scanning:
+            # Robot-relative: the pan this gives is the angle itself, whatever the estimate's error.
+            share = min(max((t - self._start) / self.scan_s, 0.0), 1.0)
+            angle = pose[2] + self._scan_dir * self.max_pan * (2.0 * share - 1.0)
+            return (pose[0] + self.scan_range * math.cos(angle), pose[1] + self.scan_range * math.sin(angle),
+                    self.scan_z)
         x, y, z = self._target
         angle = self.sweep * math.sin(2 * math.pi * (t - self._start) / self.glance_s)
         dx, dy = x - pose[0], y - pose[1]

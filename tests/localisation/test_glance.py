@@ -1,0 +1,66 @@
+"""Active vision (`controllers.head.LandmarkGlance`): aimed glances when unsure, whole-reach scans when lost."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from controllers.head import HeadTracker, LandmarkGlance
+
+LOOKS = [(-1.35, 1.95, 0.3), (-1.35, -1.95, 0.3), (1.35, 1.95, 0.3), (1.35, -1.95, 0.3),
+         (2.7, 0.42, 0.15), (2.7, -0.42, 0.15), (-2.7, 0.42, 0.15), (-2.7, -0.42, 0.15)]
+STEP = 0.032
+
+
+def _pans(glance, pose, t0, seconds, std_xy, std_theta, evidence=1.0):
+    pans = []
+    for k in range(int(round(seconds / STEP))):
+        target = glance.target(t0 + k * STEP, pose, std_xy, std_theta, evidence)
+        pans.append(None if target is None else float(HeadTracker.aim(pose, target)[1]))
+    return pans
+
+
+def test_a_sure_robot_watches_the_ball():
+    glance = LandmarkGlance(LOOKS)
+    assert all(p is None for p in _pans(glance, (0.0, 0.0, 0.0), 0.0, 3.0, 0.05, 0.05, 0.5))
+    assert glance.glances == 0
+
+
+def test_an_unsure_robot_glances_about_the_landmark_nearest_its_heading():
+    glance = LandmarkGlance(LOOKS)
+    pose = (0.0, 0.0, 0.9)  # Beacon (1.35, 1.95) lies 0.07 rad to the left, the goal 0.75 rad right.
+    pans = _pans(glance, pose, 0.0, glance.glance_s, 0.05, 0.2, 0.5)
+    assert glance.glances == 1 and glance.scans == 0
+    bearing = math.atan2(1.95, 1.35) - pose[2]
+    assert all(p is not None and abs(p - bearing) <= glance.sweep + 1e-9 for p in pans)
+
+
+@pytest.mark.parametrize("std_xy, std_theta, evidence", [(0.6, 0.05, 0.5), (0.05, 0.6, 0.5), (0.05, 0.05, 0.1)])
+def test_a_lost_robot_scans_the_pans_whole_reach_whatever_it_believes(std_xy, std_theta, evidence):
+    for heading in (0.0, 2.0, -2.5):
+        glance = LandmarkGlance(LOOKS)
+        pose = (2.6, -0.35, heading)
+        pans = _pans(glance, pose, 0.0, glance.scan_s, std_xy, std_theta, evidence)
+        assert glance.scans == 1 and all(p is not None for p in pans)
+        # Monotone from one side to the other, over (nearly) all of the reach, robot-relative.
+        assert np.all(np.diff(pans) * np.sign(pans[-1] - pans[0]) >= -1e-9)
+        assert max(pans) > glance.max_pan - 0.1 and min(pans) < -glance.max_pan + 0.1
+
+
+def test_scans_alternate_their_direction_and_keep_their_interval():
+    glance = LandmarkGlance(LOOKS)
+    pose = (0.0, 0.0, 0.0)
+    first = _pans(glance, pose, 0.0, glance.scan_interval_s, 0.6, 0.6, 0.1)
+    n = int(round(glance.scan_s / STEP))
+    assert all(p is None for p in first[n + 1:])  # Back on the ball until the interval is over.
+    second = _pans(glance, pose, glance.scan_interval_s, glance.scan_s, 0.6, 0.6, 0.1)
+    assert glance.scans == 2
+    assert np.sign(first[n - 1] - first[0]) == -np.sign(second[-1] - second[0])
+
+
+@pytest.mark.parametrize("kwargs", [{"scan_s": 0.0}, {"scan_s": 2.0, "scan_interval_s": 1.0}, {"scan_range": 0.0}])
+def test_scan_settings_are_validated(kwargs):
+    with pytest.raises(ValueError, match="scan"):
+        LandmarkGlance(LOOKS, **kwargs)
