@@ -332,9 +332,11 @@ class Brain:
             self.detect_seconds += time.perf_counter() - t0
             self.last_detection = detection
             # The head's pose when the image was taken, not now: the frame may arrive late.
-            neck_tilt, head_pan, head_nod = frame.joints[12:15]
-            camera = camera_in_robot(neck_tilt, head_pan, head_nod, frame.trunk_height,
-                                     frame.trunk_roll, frame.trunk_pitch)
+            camera = self.localiser.camera_for(frame) if self.localiser is not None else None
+            if camera is None:  # Not already computed by the localiser for this frame.
+                neck_tilt, head_pan, head_nod = frame.joints[12:15]
+                camera = camera_in_robot(neck_tilt, head_pan, head_nod, frame.trunk_height,
+                                         frame.trunk_roll, frame.trunk_pitch)
             estimate = None
             if detection is not None:
                 estimate = estimate_ball(detection, camera, frame.pose, config=self.estimate_config)

@@ -72,6 +72,7 @@ class SelfLocaliser:
         self._v_start = np.zeros(3)
         self._walked = False
         self._was_down = False
+        self._camera = None  # (frame, its camera pose in the robot frame) of the last frame searched.
 
     def placed_by_hand(self) -> None:
         """The robot was put somewhere (told or not): its walk stopped; the last period's motion is void."""
@@ -105,6 +106,7 @@ class SelfLocaliser:
             neck_tilt, head_pan, head_nod = frame.joints[12:15]
             camera = camera_in_robot(neck_tilt, head_pan, head_nod, frame.trunk_height, frame.trunk_roll,
                                      frame.trunk_pitch)
+            self._camera = (frame, camera)
             self.last_percepts = self.detector.detect(frame.image, camera, cells)
             since = self.odometry.since(frame.t)
             if self.last_percepts:
@@ -117,6 +119,11 @@ class SelfLocaliser:
         self.cpu_seconds += time.thread_time() - c0
         self.seconds += time.perf_counter() - t0
         return est.std_xy, est.std_theta
+
+    def camera_for(self, frame):
+        """The head camera's pose (robot frame) at `frame`'s capture if this period's landmarks were
+        sought in it, else None: the ball's stage reuses it rather than compute it again."""
+        return self._camera[1] if self._camera is not None and self._camera[0] is frame else None
 
     def moved(self, walking: bool) -> None:
         """After the brain decided: whether the coming period walks (else it yields no odometry)."""

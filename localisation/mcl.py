@@ -156,21 +156,25 @@ class MonteCarloLocaliser:
                 known.append((lm, percept))
         if not known:
             return out, 0
-        # All percepts at once: (particles, percepts) arrays, one numpy call per step.
-        lx = np.array([lm[0] for lm, _ in known])
-        ly = np.array([lm[1] for lm, _ in known])
-        bearing = np.array([q.bearing for _, q in known])
-        bearing_sigma = np.array([q.bearing_sigma for _, q in known])
+        # All percepts at once: (particles, percepts) arrays, one numpy call per step (numpy's per-call
+        # overhead, not the arithmetic, is most of the cost: one array of the percepts' numbers).
+        lx, ly, bearing, bearing_sigma = np.array([(lm[0], lm[1], q.bearing, q.bearing_sigma) for lm, q in known]).T
         dx, dy = lx - p[:, 0:1], ly - p[:, 1:2]
         err = _wrap(np.arctan2(dy, dx) - p[:, 2:3] - bearing) / bearing_sigma
         q = err * err
         ranged = [j for j, (_, percept) in enumerate(known) if percept.distance is not None]
         if ranged:
-            distance = np.array([known[j][1].distance for j in ranged])
-            distance_sigma = np.array([known[j][1].distance_sigma for j in ranged])
-            e = (np.hypot(dx[:, ranged], dy[:, ranged]) - distance) / distance_sigma
-            q[:, ranged] += e * e
+            distance, distance_sigma = np.array([(known[j][1].distance, known[j][1].distance_sigma)
+                                                 for j in ranged]).T
+            if len(ranged) == len(known):  # All ranged: no gather, no scatter.
+                e = (np.hypot(dx, dy) - distance) / distance_sigma
+                q += e * e
+            else:
+                e = (np.hypot(dx[:, ranged], dy[:, ranged]) - distance) / distance_sigma
+                q[:, ranged] += e * e
         like = floor + (1.0 - floor) * np.exp(-0.5 * q)
+        if len(known) == 1:
+            return like[:, 0].copy(), 1  # 1 × like, exactly.
         for j in range(len(known)):  # In percept order, as one at a time would.
             out *= like[:, j]
         return out, len(known)
@@ -186,7 +190,7 @@ class MonteCarloLocaliser:
         like, used = self.likelihood(percepts, then)
         if used == 0:
             return math.nan
-        like = like * self._on_carpet(self.particles)
+        like = self._weigh_carpet(like, self.particles)
         c = self.config
         frame_evidence = float(np.dot(self.weights, like)) ** (1.0 / used)
         self.evidence += c.evidence_rate * (frame_evidence - self.evidence)
@@ -211,11 +215,14 @@ class MonteCarloLocaliser:
             self.weights = np.full(c.particles, 1.0 / c.particles)
         return frame_evidence
 
-    def _on_carpet(self, p: np.ndarray) -> np.ndarray:
-        """1 for poses on the carpet, a small weight off it (where only a penalised robot waits)."""
+    def _weigh_carpet(self, like: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """`like` × 1 for poses on the carpet, × `outlier` off it (where only a penalised robot
+        waits); `like` itself when every particle is on the carpet (× 1, exactly)."""
         hx, hy = self.config.bounds
         inside = (np.abs(p[:, 0]) <= hx) & (np.abs(p[:, 1]) <= hy)
-        return np.where(inside, 1.0, self.config.outlier)
+        if inside.all():
+            return like
+        return like * np.where(inside, 1.0, self.config.outlier)
 
     def _resample(self, keep: int | None = None) -> np.ndarray:
         """Systematic resampling into `keep` particles (default all); weights become uniform."""
@@ -237,7 +244,7 @@ class MonteCarloLocaliser:
         fresh = _move_forward(fresh, since)
         self.particles = np.concatenate([kept, fresh])
         like, _ = self.likelihood(percepts, _move_back(self.particles, since))
-        like = like * self._on_carpet(self.particles)
+        like = self._weigh_carpet(like, self.particles)
         total = like.sum()
         self.weights = like / total if total > 0 else np.full(n, 1.0 / n)
         self.resets += k

@@ -173,6 +173,9 @@ class LandmarkDetector:
         self._tan_low = math.tan(max(c.min_elevation - c.elevation_margin, -math.pi / 2 + 1e-6))
         self._tan_high = math.tan(min(c.max_elevation + c.elevation_margin, math.pi / 2 - 1e-6))
         self._row_t: dict[int, np.ndarray] = {}
+        self._cx, self._cy = intrinsics.cx, intrinsics.cy
+        self._rotation: list = []
+        self._rotation_of: Pose | None = None  # The camera whose rotation `_rotation` holds, as lists.
 
     def detect(self, rgb: np.ndarray, camera: Pose, cells: YuvCells | None = None) -> list[LandmarkPercept]:
         """Every beacon and goal post seen in `rgb`, taken from `camera` (its pose in the robot frame).
@@ -183,12 +186,12 @@ class LandmarkDetector:
         v0, v1 = self._rows(camera, height)
         if v1 <= v0:
             return []
-        labels = np.zeros((height, width), dtype=np.uint8)
+        # Only rows v0:v1 are classified; blobs keep whole-frame coordinates (the band's offset added).
         if cells is not None and cells.bits == self.colours.bits:
-            labels[v0:v1] = self.colours.classify_cells(YuvCells(cells.index[v0:v1], cells.bits))
+            band = self.colours.classify_cells(YuvCells(cells.index[v0:v1], cells.bits))
         else:
-            labels[v0:v1] = self.colours.classify(rgb[v0:v1])
-        blobs, components = self._blobs(labels)
+            band = self.colours.classify(rgb[v0:v1])
+        blobs, components = self._blobs(band, v0)
         if not blobs:
             return []
         out: list[LandmarkPercept] = []
@@ -222,7 +225,7 @@ class LandmarkDetector:
             t = self._row_t[height] = -(np.arange(height) - k.cy) / k.focal_px  # The ray (1, 0, t), camera frame.
         z = r[2, 0] + r[2, 2] * t
         hx, hy = r[0, 0] + r[0, 2] * t, r[1, 0] + r[1, 2] * t
-        horizontal = np.sqrt(hx * hx + hy * hy)
+        horizontal = np.hypot(hx, hy)
         # min <= elevation <= max, as tangents (the horizontal part is never negative).
         keep = np.flatnonzero((z >= self._tan_low * horizontal) & (z <= self._tan_high * horizontal))
         if not len(keep):
@@ -231,13 +234,16 @@ class LandmarkDetector:
 
     # --- blobs ----------------------------------------------------------------------------------
 
-    def _blobs(self, labels: np.ndarray) -> tuple[list[_Blob], dict[int, tuple]]:
+    def _blobs(self, labels: np.ndarray, row0: int = 0) -> tuple[list[_Blob], dict[int, tuple]]:
+        """Blobs of each class in `labels` (rows from `row0` of the frame on), frame coordinates."""
         blobs, components = [], {}
         # Only the box around every classified pixel is searched (usually a small part of the frame).
         bx, by, bw, bh = cv2.boundingRect(labels)
+        by0 = by
+        by += row0
         if bw == 0 or bh == 0:
             return blobs, components
-        crop = labels[by:by + bh, bx:bx + bw]
+        crop = labels[by0:by0 + bh, bx:bx + bw]
         counts = np.bincount(crop.ravel(), minlength=YELLOW + 1)
         for label in (PINK, SKY_BLUE, YELLOW):
             if counts[label] < self.config.min_pixels:
@@ -247,8 +253,7 @@ class LandmarkDetector:
             count, comp, stats, _ = cv2.connectedComponentsWithStats(mask[y0:y0 + h0, x0:x0 + w0], connectivity=8)
             x0, y0 = x0 + bx, y0 + by
             components[label] = (comp, x0, y0)
-            for k in range(1, count):
-                x, y, w, h, pixels = (int(s) for s in stats[k])
+            for k, (x, y, w, h, pixels) in enumerate(stats.tolist()[1:], start=1):
                 if pixels >= self.config.min_pixels:
                     blobs.append(_Blob(label, x + x0, y + y0, w, h, pixels, k))
         return blobs, components
@@ -268,14 +273,27 @@ class LandmarkDetector:
 
     # --- geometry -------------------------------------------------------------------------------
 
-    def _ray(self, camera: Pose, u: float, v: float) -> np.ndarray:
-        return camera.rotation @ self.intrinsics.pixel_to_ray(u, v)
+    def _ray(self, camera: Pose, u: float, v: float) -> tuple[float, float, float]:
+        """The unit ray through pixel (u, v) in the robot frame (`Intrinsics.pixel_to_ray` turned by
+        the camera's rotation), in plain floats: a few small numpy calls a percept cost more than
+        the arithmetic (docs/localisation.md, cost)."""
+        rot = self._rotation if self._rotation_of is camera else self._use(camera)
+        f = self._f
+        y, z = -(u - self._cx) / f, -(v - self._cy) / f
+        n = math.sqrt(1.0 + y * y + z * z)
+        x, y, z = 1.0 / n, y / n, z / n
+        return (rot[0][0] * x + rot[0][1] * y + rot[0][2] * z, rot[1][0] * x + rot[1][1] * y + rot[1][2] * z,
+                rot[2][0] * x + rot[2][1] * y + rot[2][2] * z)
+
+    def _use(self, camera: Pose) -> list:
+        self._rotation, self._rotation_of = camera.rotation.tolist(), camera
+        return self._rotation
 
     def _place(self, camera: Pose, u: float, v_top: float, v_bottom: float, height: float, radius: float):
         """(bearing, horizontal distance to the axis) of an upright object of `height` whose visible
         top and bottom edges are at rows v_top, v_bottom of column u (distance None if degenerate)."""
         top, bottom = self._ray(camera, u, v_top), self._ray(camera, u, v_bottom)
-        mid = top + bottom
+        mid = (top[0] + bottom[0], top[1] + bottom[1], top[2] + bottom[2])
         horizontal = math.hypot(mid[0], mid[1])
         tan_top = top[2] / max(math.hypot(top[0], top[1]), 1e-9)
         tan_bottom = bottom[2] / max(math.hypot(bottom[0], bottom[1]), 1e-9)
@@ -301,8 +319,9 @@ class LandmarkDetector:
         if hi <= lo:
             return False
         rows = slice(top, max(top + 1, top + int(0.6 * (bottom - top + 1))))
-        patch = rgb[rows, lo:hi].astype(np.int16)
-        white = (patch.min(axis=2) > 150) & (patch.max(axis=2) - patch.min(axis=2) < 45)
+        patch = rgb[rows, lo:hi]
+        low = patch.min(axis=2).astype(np.int16)  # Each channel's extreme once (the patch is a few pixels).
+        white = (low > 150) & (patch.max(axis=2) - low < 45)
         return bool(white.mean() >= self.config.occluder_share)
 
     def _sigma_distance(self, distance: float, extent_px: float, rel: float) -> float:
