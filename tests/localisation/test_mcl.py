@@ -195,3 +195,31 @@ def test_one_landmark_a_frame_with_a_distance_is_enough_to_recover_from_a_kidnap
     assert dxy < 0.6 and dth < math.radians(15), (dxy, math.degrees(dth))
     (dxy_two, _), _, _ = run(MCLConfig(reset_from_ranged=False))
     assert dxy_two > 1.0
+
+
+def test_a_frames_percepts_weigh_as_the_product_of_each_alone():
+    """The likelihood's one (particles × percepts) pass, ranged and bearing-only mixed, all ranged,
+    or one percept, is the product of the percepts' likelihoods taken one at a time."""
+    mcl = MonteCarloLocaliser(LANDMARKS, MCLConfig(), np.random.default_rng(3))
+    ranged = [LandmarkPercept("beacon_red_left", 0.3, 0.035, 2.0, 0.1, 0.0, 0.0, False),
+              LandmarkPercept("goal_red_post_left", -0.2, 0.035, 2.5, 0.3, 0.0, 0.0, False)]
+    bare = [LandmarkPercept("beacon_blue_right", 2.5, 0.08, None, None, 0.0, 0.0, True)]
+    for frame in (ranged + bare, ranged, bare, ranged[:1]):
+        like, used = mcl.likelihood(frame)
+        alone = np.ones(len(mcl.particles))
+        for percept in frame:
+            alone *= mcl.likelihood([percept])[0]
+        assert used == len(frame)
+        np.testing.assert_allclose(like, alone, rtol=1e-12)
+        assert like.min() >= mcl.config.outlier ** len(frame) - 1e-15 and like.max() <= 1.0
+
+
+def test_particles_off_the_carpet_weigh_little():
+    mcl = MonteCarloLocaliser(LANDMARKS, MCLConfig(), np.random.default_rng(4))
+    like = np.ones(mcl.config.particles)
+    hx, _ = mcl.config.bounds
+    mcl.particles[:, 0] = 0.0
+    assert mcl._weigh_carpet(like, mcl.particles) is like  # All on it: unchanged.
+    mcl.particles[:5, 0] = hx + 0.1
+    weighed = mcl._weigh_carpet(like, mcl.particles)
+    assert np.all(weighed[:5] == mcl.config.outlier) and np.all(weighed[5:] == 1.0)
