@@ -47,7 +47,7 @@ from coordination.world_model import WorldModel
 from perception.ball_estimate import (BallEstimate, EstimateConfig, camera_in_robot, estimate_ball,
                                       expected_in_view)
 from perception.ball_filter import BallFilter
-from perception.colour_table import default_table, yuv_cells
+from perception.colour_table import cells_of_yuv, default_table
 from perception.detector import BallDetector
 
 ORACLE_COVARIANCE = 0.05 ** 2  # m² per axis assumed for an oracle percept.
@@ -315,7 +315,7 @@ class Brain:
         if self.perception != "camera" or frame is None or self.detector.table is None:
             return None
         t0, c0 = time.perf_counter(), time.thread_time()
-        cells = yuv_cells(frame.image, self.detector.table.bits)
+        cells = cells_of_yuv(frame.yuv, self.detector.table.bits)  # An ERS-7 frame is YUV already.
         self.frames_converted += 1
         self.convert_cpu += time.thread_time() - c0
         self.detect_seconds += time.perf_counter() - t0  # The ball's stage did this conversion before.
@@ -327,7 +327,7 @@ class Brain:
             if frame is None:
                 return self._belief
             t0, c0 = time.perf_counter(), time.thread_time()
-            detection = self.detector.detect(frame.image, cells)
+            detection = self.detector.detect(None if cells is not None else frame.image, cells)
             self.detect_cpu += time.thread_time() - c0
             self.detect_seconds += time.perf_counter() - t0
             self.last_detection = detection

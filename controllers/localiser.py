@@ -82,7 +82,7 @@ class SelfLocaliser:
         """Update from this period's observation; write the estimate into `obs.pose` (and the new
         frame's pose at capture). Returns the estimate's (position std m, heading std rad).
 
-        `cells`: the frame already converted for the colour tables (`perception.colour_table.yuv_cells`,
+        `cells`: the frame already converted for the colour tables (`perception.colour_table.cells_of_yuv`,
         shared with the ball detector), or None to convert it here."""
         t0, c0 = time.perf_counter(), time.thread_time()
         t = obs.t
@@ -105,7 +105,8 @@ class SelfLocaliser:
             neck_tilt, head_pan, head_nod = frame.joints[12:15]
             camera = camera_in_robot(neck_tilt, head_pan, head_nod, frame.trunk_height, frame.trunk_roll,
                                      frame.trunk_pitch)
-            self.last_percepts = self.detector.detect(frame.image, camera, cells)
+            shared = cells is not None and cells.bits == self.detector.colours.bits
+            self.last_percepts = self.detector.detect(None if shared else frame.image, camera, cells)
             since = self.odometry.since(frame.t)
             if self.last_percepts:
                 self.mcl.update(self.last_percepts, since)

@@ -36,21 +36,55 @@ class CameraFrame:
     frame that arrives late (the camera pipeline's latency) is still read right.
 
     Attributes:
-      image: (H, W, 3) uint8 RGB, row 0 at the top.
+      pixels: (H, W, 3) uint8, row 0 at the top, in `space`.
       t: capture time, game seconds.
       pose: own (x, y, heading) in the team frame then, with noise; None under camera
         localisation (the brain knows where it thought it was then).
       joints: the 15 joint readings then, radians.
       trunk_height, trunk_roll, trunk_pitch: as in `Observation`, then.
+      space: "rgb" (a render as it is, `camera_model = "ideal"`) or "yuv" (the ERS-7 camera
+        model's native output, `render.camera_model.CameraModel.sense`).
+
+    `image` is the frame in RGB and `yuv` in YUV, each converted once on first use when the
+    frame is in the other space: the detectors read `yuv`, so an ERS-7 frame is never turned
+    into RGB unless something looks at it (`--dump-camera`, an environment's image).
     """
 
-    image: np.ndarray
+    pixels: np.ndarray
     t: float
     pose: tuple[float, float, float] | None
     joints: np.ndarray
     trunk_height: float
     trunk_roll: float
     trunk_pitch: float
+    space: str = "rgb"
+
+    def __post_init__(self):
+        if self.space not in ("rgb", "yuv"):
+            raise ValueError(f"CameraFrame.space must be 'rgb' or 'yuv', got {self.space!r}")
+        self._converted: np.ndarray | None = None  # The other space's image, once made.
+
+    @property
+    def image(self) -> np.ndarray:
+        """The frame as (H, W, 3) uint8 RGB."""
+        return self.pixels if self.space == "rgb" else self._other()
+
+    @image.setter
+    def image(self, rgb: np.ndarray) -> None:
+        self.pixels, self.space, self._converted = rgb, "rgb", None
+
+    @property
+    def yuv(self) -> np.ndarray:
+        """The frame as (H, W, 3) uint8 YUV (OpenCV's: Y, U, V), what the colour tables read."""
+        return self.pixels if self.space == "yuv" else self._other()
+
+    def _other(self) -> np.ndarray:
+        if self._converted is None:
+            import cv2  # Here, not at the top: observations are built where OpenCV is not otherwise needed.
+
+            code = cv2.COLOR_YUV2RGB if self.space == "yuv" else cv2.COLOR_RGB2YUV
+            self._converted = cv2.cvtColor(self.pixels, code)
+        return self._converted
 
 
 @dataclasses.dataclass

@@ -11,8 +11,11 @@ model's material colours):
     mask = table.classify(rgb)               # (H, W) uint8, 255 where the colour is the ball's
     cells = yuv_cells(rgb)                   # one conversion per frame, shared by every table:
     mask = table.classify_cells(cells)       # the same mask
+    cells = cells_of_yuv(yuv)                # a YUV frame (the ERS-7 camera's native output): no conversion
 
-The YUV cube (OpenCV's RGB -> YUV, 8 bits a channel) is quantised to
+The YUV cube (OpenCV's YUV, 8 bits a channel: the ERS-7 camera model's own
+output, `render.camera_model.CameraModel.sense`, or OpenCV's RGB -> YUV of a
+render) is quantised to
 `bits` bits a channel (32³ cells at 5 bits). A cell is the ball's when, over
 the samples, at least `min_count` ball pixels fell in it and at least
 `min_ratio` of the pixels that fell in it were ball pixels. Cells never seen are
@@ -51,11 +54,19 @@ def yuv_cells(rgb: np.ndarray, bits: int = 5) -> YuvCells:
     """The quantised YUV cells of an (H, W, 3) uint8 RGB frame (`YuvCells`), 3 to 8 bits a channel."""
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
         raise ValueError(f"expected an (H, W, 3) uint8 RGB image, got shape {rgb.shape} dtype {rgb.dtype}")
+    return cells_of_yuv(cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV), bits)
+
+
+def cells_of_yuv(yuv: np.ndarray, bits: int = 5) -> YuvCells:
+    """The quantised cells (`YuvCells`) of an (H, W, 3) uint8 YUV frame (channels Y, U, V, as
+    `render.camera_model.CameraModel.sense` gives them), 3 to 8 bits a channel."""
+    if yuv.ndim != 3 or yuv.shape[2] != 3 or yuv.dtype != np.uint8:
+        raise ValueError(f"expected an (H, W, 3) uint8 YUV image, got shape {yuv.shape} dtype {yuv.dtype}")
     if not (isinstance(bits, int) and 3 <= bits <= 8):
         raise ValueError(f"yuv_cells keeps 3 to 8 bits a channel, got {bits!r}")
     # Four bytes a pixel (the fourth, alpha, masked away) read as one little-endian uint32: the three
     # channels quantised by one shift and one mask, without per-channel arrays.
-    yuva = cv2.cvtColor(cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV), cv2.COLOR_RGB2RGBA)
+    yuva = cv2.cvtColor(yuv, cv2.COLOR_RGB2RGBA)  # Only adds the fourth byte: the channels stay as they are.
     index = yuva.view(np.uint32)[..., 0]
     if _BIG_ENDIAN:
         index = index.byteswap()
@@ -116,19 +127,19 @@ class ColourTable:
     # --- building --------------------------------------------------------------------------------
 
     @staticmethod
-    def counts(samples: Iterable[tuple[np.ndarray, np.ndarray, np.ndarray | None]], bits: int = 5
-               ) -> tuple[np.ndarray, np.ndarray]:
+    def counts(samples: Iterable[tuple[np.ndarray, np.ndarray, np.ndarray | None]], bits: int = 5,
+               space: str = "rgb") -> tuple[np.ndarray, np.ndarray]:
         """(ball counts, other counts) per cell, flat (2**(3·bits),) int64, over the samples.
 
-        Each sample: an (H, W, 3) uint8 RGB frame, an (H, W) bool mask of the ball's pixels, and an
-        (H, W) bool mask of pixels to leave out (a band around the ball's outline, where a pixel mixes
-        ball and background), or None.
+        Each sample: an (H, W, 3) uint8 frame (RGB, or YUV with `space="yuv"`: the camera model's
+        output), an (H, W) bool mask of the ball's pixels, and an (H, W) bool mask of pixels to leave
+        out (a band around the ball's outline, where a pixel mixes ball and background), or None.
         """
         cells = 1 << (3 * bits)
         ball = np.zeros(cells, dtype=np.int64)
         other = np.zeros(cells, dtype=np.int64)
         for rgb, ball_mask, ignore in samples:
-            index = _cell_index(rgb, 8 - bits, bits)
+            index = _cell_index(rgb, 8 - bits, bits, space)
             keep = np.ones(index.shape, dtype=bool) if ignore is None else ~ignore
             ball += np.bincount(index[keep & ball_mask], minlength=cells)
             other += np.bincount(index[keep & ~ball_mask], minlength=cells)
@@ -145,10 +156,11 @@ class ColourTable:
         return cls(is_ball.reshape(side, side, side), rule.bits, meta)
 
     @classmethod
-    def build(cls, samples, rule: TableRule | None = None, meta: dict | None = None) -> "ColourTable":
+    def build(cls, samples, rule: TableRule | None = None, meta: dict | None = None,
+              space: str = "rgb") -> "ColourTable":
         """A table counted from labelled samples (see `counts`)."""
         rule = rule or TableRule()
-        ball, other = cls.counts(samples, rule.bits)
+        ball, other = cls.counts(samples, rule.bits, space)
         return cls.from_counts(ball, other, rule, meta)
 
     # --- use -------------------------------------------------------------------------------------
@@ -193,10 +205,14 @@ class ColourTable:
         return isinstance(other, ColourTable) and self.bits == other.bits and np.array_equal(self.ball, other.ball)
 
 
-def _cell_index(rgb: np.ndarray, shift: int, bits: int) -> np.ndarray:
-    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
-        raise ValueError(f"expected an (H, W, 3) uint8 RGB image, got shape {rgb.shape} dtype {rgb.dtype}")
-    yuv = cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV) >> shift
+def _cell_index(image: np.ndarray, shift: int, bits: int, space: str = "rgb") -> np.ndarray:
+    """The dense cell index Y' << 2b | U' << b | V' of an (H, W, 3) uint8 frame in `space` ("rgb" or "yuv")."""
+    if space not in ("rgb", "yuv"):
+        raise ValueError(f"a frame's colour space is 'rgb' or 'yuv', got {space!r}")
+    if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8:
+        raise ValueError(f"expected an (H, W, 3) uint8 {space.upper()} image, got shape {image.shape} "
+                         f"dtype {image.dtype}")
+    yuv = (cv2.cvtColor(image, cv2.COLOR_RGB2YUV) if space == "rgb" else image) >> shift
     index = yuv[..., 0].astype(np.intp) << (2 * bits)
     index |= yuv[..., 1].astype(np.intp) << bits
     index |= yuv[..., 2]

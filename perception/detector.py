@@ -150,22 +150,26 @@ class BallDetector:
         self._lower = np.array([math.ceil(c.hue_min), c.sat_min, c.val_min], dtype=np.uint8)
         self._upper = np.array([math.floor(c.hue_max), 255, 255], dtype=np.uint8)
 
-    def mask(self, rgb: np.ndarray, cells=None) -> np.ndarray:
+    def mask(self, rgb: np.ndarray | None, cells=None) -> np.ndarray:
         """The (H, W) uint8 mask (255 = ball colour) of an RGB image. `cells`: the same frame already
-        converted for the colour table (`perception.colour_table.yuv_cells`), or None to convert here."""
-        if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
-            raise ValueError(f"expected an (H, W, 3) uint8 RGB image, got shape {rgb.shape} dtype {rgb.dtype}")
+        converted for the colour table (`perception.colour_table.yuv_cells` or `cells_of_yuv`), or None
+        to convert here; with a table and `cells`, `rgb` may be None (an ERS-7 frame is never RGB)."""
+        if self.table is not None and cells is not None:
+            return self.table.classify_cells(cells)
+        if rgb is None or rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+            what = "nothing" if rgb is None else f"shape {rgb.shape} dtype {rgb.dtype}"
+            raise ValueError(f"expected an (H, W, 3) uint8 RGB image, got {what}")
         if self.table is not None:
-            return self.table.classify(rgb) if cells is None else self.table.classify_cells(cells)
+            return self.table.classify(rgb)
         hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
         return cv2.inRange(hsv, self._lower, self._upper)
 
-    def detect(self, rgb: np.ndarray, cells=None) -> Detection | None:
+    def detect(self, rgb: np.ndarray | None, cells=None) -> Detection | None:
         """The most ball-like blob in `rgb`, or None when there is none (`cells`: see `mask`)."""
         found = self.detect_all(rgb, cells)
         return found[0] if found else None
 
-    def detect_all(self, rgb: np.ndarray, cells=None) -> list[Detection]:
+    def detect_all(self, rgb: np.ndarray | None, cells=None) -> list[Detection]:
         """Every blob that passes the size and shape tests, best (pixels × confidence) first."""
         mask = self.mask(rgb, cells)
         height, width = mask.shape

@@ -60,8 +60,10 @@ class LandmarkColours:
         self._packed = packed_lut(lut, self.bits)  # The same lookup over `YuvCells.index`.
 
     @classmethod
-    def build(cls, samples, rule: TableRule | None = None, meta: dict | None = None) -> "LandmarkColours":
-        """Tables counted from samples (rgb (H, W, 3) uint8, {class: (H, W) bool mask}, ignore mask or None).
+    def build(cls, samples, rule: TableRule | None = None, meta: dict | None = None,
+              space: str = "rgb") -> "LandmarkColours":
+        """Tables counted from samples (an (H, W, 3) uint8 frame, RGB or with `space="yuv"` YUV (the
+        camera model's output), {class: (H, W) bool mask}, ignore mask or None).
 
         A pixel of one class counts as "other" for every other class."""
         rule = rule or TableRule()
@@ -69,9 +71,9 @@ class LandmarkColours:
         counts = {name: np.zeros(cells, dtype=np.int64) for name in CLASSES}
         total = np.zeros(cells, dtype=np.int64)
         frames = 0
-        for rgb, masks, ignore in samples:
+        for image, masks, ignore in samples:
             frames += 1
-            index = _cell_index(rgb, 8 - rule.bits, rule.bits)
+            index = _cell_index(image, 8 - rule.bits, rule.bits, space)
             keep = np.ones(index.shape, dtype=bool) if ignore is None else ~ignore
             total += np.bincount(index[keep], minlength=cells)
             for name in CLASSES:

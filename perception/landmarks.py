@@ -174,17 +174,21 @@ class LandmarkDetector:
         self._tan_high = math.tan(min(c.max_elevation + c.elevation_margin, math.pi / 2 - 1e-6))
         self._row_t: dict[int, np.ndarray] = {}
 
-    def detect(self, rgb: np.ndarray, camera: Pose, cells: YuvCells | None = None) -> list[LandmarkPercept]:
+    def detect(self, rgb: np.ndarray | None, camera: Pose, cells: YuvCells | None = None) -> list[LandmarkPercept]:
         """Every beacon and goal post seen in `rgb`, taken from `camera` (its pose in the robot frame).
 
         `cells`: the same frame already converted for the colour tables
-        (`perception.colour_table.yuv_cells`, shared with the ball detector), or None to convert here."""
-        height, width = rgb.shape[:2]
+        (`perception.colour_table.yuv_cells` or `cells_of_yuv`, shared with the ball detector), or None
+        to convert here; with `cells` of the tables' bits, `rgb` may be None."""
+        usable = cells is not None and cells.bits == self.colours.bits
+        if rgb is None and not usable:
+            raise ValueError("LandmarkDetector.detect needs an RGB image or YUV cells of its tables' bits")
+        height, width = cells.index.shape if usable else rgb.shape[:2]
         v0, v1 = self._rows(camera, height)
         if v1 <= v0:
             return []
         labels = np.zeros((height, width), dtype=np.uint8)
-        if cells is not None and cells.bits == self.colours.bits:
+        if usable:
             labels[v0:v1] = self.colours.classify_cells(YuvCells(cells.index[v0:v1], cells.bits))
         else:
             labels[v0:v1] = self.colours.classify(rgb[v0:v1])

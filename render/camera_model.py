@@ -5,7 +5,8 @@ before a brain sees it (`switchsim.sensing`), so the detector, `--dump-camera`
 and `bench perception` all read the same picture:
 
     camera = CameraModel(rng)                                # rng: its own split of the match's generator
-    image = camera.apply(rgb, angular_velocity=(wx, wy, wz))  # rad/s, MuJoCo camera frame
+    yuv = camera.sense(rgb, angular_velocity=(wx, wy, wz))    # rad/s, MuJoCo camera frame; the native YUV
+    image = camera.apply(rgb, angular_velocity=(wx, wy, wz))  # the same in RGB, for eyes and files
 
 The steps, in the order light meets the sensor (every parameter, its source or
 the assumption behind it: docs/camera_model.md):
@@ -18,6 +19,10 @@ the assumption behind it: docs/camera_model.md):
    channel's centre / 200 px (the chroma by a factor 0.98 less, and V's
    centre sits 5 px left);
 4. sensor noise: Gaussian, per pixel and channel, in YUV.
+
+The output is 8-bit YUV, the sensor's native format and what the detectors
+read (`perception.colour_table.cells_of_yuv`); `apply` converts it to RGB for
+whatever shows it.
 
 `CameraModel.cost_seconds` / `frames` give its measured cost per frame.
 `IDEAL` (no model) leaves images as rendered.
@@ -100,10 +105,14 @@ class CameraModel:
         self.frames = 0
         self.blurred_frames = 0  # Frames smeared by at least half a pixel.
         self.blur_px_max = 0.0  # The longest smear so far, pixels.
+        # The sensor's native format is YUV (`sense`). RGB -> YUV is affine: OpenCV's conversion (its
+        # coefficients read off `cv2.cvtColor` itself, `_rgb_to_yuv_matrix`) as one 3x4 matrix on the
+        # float frame (`cv2.transform`), without the 8-bit rounding in between.
         # Colour response and vignetting are one affine map per pixel and channel, value * cg + cb
         # followed by off + (value' - off) * fall. It is the same as gain * (value - centre) + off,
-        # with gain = cg * fall per pixel and centre = (off - cb) / cg a constant per channel: one
-        # subtraction of a scalar, one multiplication and one addition of a constant per channel.
+        # with gain = cg * fall per pixel and centre = (off - cb) / cg a constant per channel: the
+        # centre is folded into the conversion's offsets, so after it one multiplication by the gain
+        # and one addition of the noise (which carries the offsets) remain.
         cols, rows = np.meshgrid(np.arange(width, dtype=np.float64), np.arange(height, dtype=np.float64))
         gain = np.empty((height, width, 3))
         chroma_gain = np.array([1.0, p.saturation, p.saturation])
@@ -119,10 +128,13 @@ class CameraModel:
             fall = 1.0 / coef  # The team's correction multiplies by coef; the camera divided by it.
             gain[..., ch] = chroma_gain[ch] * fall
         self._gain = gain.astype(np.float32)
-        self._centre = tuple(float(v) for v in (offsets - chroma_bias) / chroma_gain) + (0.0,)
+        centre = (offsets - chroma_bias) / chroma_gain
+        to_yuv = _rgb_to_yuv_matrix()
+        to_yuv[:, 3] -= centre
+        self._to_yuv = to_yuv.astype(np.float32)
         # Noise: a pool of `_NOISE_POOL_FRAMES` frames' worth of Gaussian values (with the channels'
         # offsets added) is drawn once from the camera's generator; each frame takes a window of it
-        # that starts at a pixel drawn from the same generator (`apply`). No two frames share their
+        # that starts at a pixel drawn from the same generator (`sense`). No two frames share their
         # noise unless their starts coincide (one time in ~530 000); a window moved by k pixels
         # holds the same values at other pixels, which a colour detector cannot tell from fresh
         # ones. Drawing 100 000 fresh normals a frame costs about 2 ms on the project's 2-core machine
@@ -132,7 +144,9 @@ class CameraModel:
         noise = rng.standard_normal((_NOISE_POOL_FRAMES, height, width, 3), dtype=np.float32) * sigma
         self._pool = (noise + offsets.astype(np.float32)).reshape(-1)
         self._starts = (self._pool.size - self._frame_values) // 3 + 1  # Window starts, in pixels.
-        self._buffer = np.empty((height, width, 3), dtype=np.float32)
+        self._rgb = np.empty((height, width, 3), dtype=np.float32)
+        self._light = np.empty((height, width, 3), dtype=np.float32)
+        self._smeared = np.empty((height, width, 3), dtype=np.float32)
 
     def blur_px(self, angular_velocity) -> tuple[float, float]:
         """The smear (du, dv) in pixels over one exposure for a camera turning at `angular_velocity`.
@@ -146,8 +160,10 @@ class CameraModel:
         # Turning left (+wy) moves the scene right in the picture (+u); nodding up (+wx) moves it down (+v).
         return f * wy * t, f * wx * t
 
-    def apply(self, rgb: np.ndarray, angular_velocity=(0.0, 0.0, 0.0)) -> np.ndarray:
-        """The frame as the ERS-7's camera would give it: a new (H, W, 3) uint8 RGB array."""
+    def sense(self, rgb: np.ndarray, angular_velocity=(0.0, 0.0, 0.0)) -> np.ndarray:
+        """The frame as the ERS-7's camera gives it, in its native YUV: a new (H, W, 3) uint8 array
+        (OpenCV's YUV: channel 0 Y, 1 U, 2 V, chroma about 128), what the detectors read
+        (`perception.colour_table.cells_of_yuv`)."""
         t0 = time.perf_counter()
         if rgb.shape != (self.height, self.width, 3) or rgb.dtype != np.uint8:
             raise ValueError(f"expected a ({self.height}, {self.width}, 3) uint8 RGB frame, "
@@ -156,25 +172,45 @@ class CameraModel:
         length = math.hypot(du, dv)
         self.blurred_frames += length >= _MIN_BLUR_PX
         self.blur_px_max = max(self.blur_px_max, length)
-        # RGB -> YUV is affine, so blurring after it gives the same picture as before it.
-        yuv = cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV)
-        light = self._buffer
-        np.copyto(light, yuv)  # Then a float scalar: u8 minus a fractional scalar is ~4x slower in OpenCV.
-        cv2.subtract(light, self._centre, dst=light)
-        if length >= _MIN_BLUR_PX:
-            light = _motion_blur(light, du, dv)
+        np.copyto(self._rgb, rgb)
+        light = cv2.transform(self._rgb, self._to_yuv, dst=self._light)  # YUV minus the centres, float.
+        if length >= _MIN_BLUR_PX:  # Blurring after the affine conversion is the same picture as before it.
+            light = _motion_blur(light, du, dv, self._smeared)
         cv2.multiply(light, self._gain, dst=light)
         start = 3 * int(self.rng.integers(self._starts))
         noise = self._pool[start:start + self._frame_values].reshape(self.height, self.width, 3)
         # Adding into an 8-bit result rounds and saturates at 0 and 255, as the sensor's converter does.
-        out = cv2.cvtColor(cv2.add(light, noise, dtype=cv2.CV_8U), cv2.COLOR_YUV2RGB)
+        out = cv2.add(light, noise, dtype=cv2.CV_8U)
         self.cost_seconds += time.perf_counter() - t0
         self.frames += 1
         return out
 
+    def apply(self, rgb: np.ndarray, angular_velocity=(0.0, 0.0, 0.0)) -> np.ndarray:
+        """The same frame (`sense`) in RGB, for eyes and files (`--dump-camera`, viewers): a new
+        (H, W, 3) uint8 array. YUV -> RGB rounds and clips, so detectors read `sense`'s YUV instead."""
+        return yuv_to_rgb(self.sense(rgb, angular_velocity))
 
-def _motion_blur(image: np.ndarray, du: float, dv: float) -> np.ndarray:
-    """`image` (float32) smeared along (du, dv) pixels (a normalised line kernel), or `image` itself when too short."""
+
+def yuv_to_rgb(yuv: np.ndarray) -> np.ndarray:
+    """An (H, W, 3) uint8 YUV frame (`CameraModel.sense`) in RGB (OpenCV's conversion)."""
+    return cv2.cvtColor(yuv, cv2.COLOR_YUV2RGB)
+
+
+def _rgb_to_yuv_matrix() -> np.ndarray:
+    """OpenCV's 8-bit RGB -> YUV as a 3x4 affine matrix (float64): its coefficients read off its own
+    float conversion of the unit colours, its offsets off its 8-bit conversion of black (0, 128, 128)."""
+    units = np.array([[[1, 0, 0], [0, 1, 0], [0, 0, 1], [0, 0, 0]]], dtype=np.float32)
+    f = cv2.cvtColor(units, cv2.COLOR_RGB2YUV)[0].astype(np.float64)
+    black = cv2.cvtColor(np.zeros((1, 1, 3), dtype=np.uint8), cv2.COLOR_RGB2YUV)[0, 0].astype(np.float64)
+    matrix = np.empty((3, 4))
+    matrix[:, :3] = (f[:3] - f[3]).T  # Column j: what a unit of input channel j adds to Y, U, V.
+    matrix[:, 3] = black
+    return matrix
+
+
+def _motion_blur(image: np.ndarray, du: float, dv: float, dst: np.ndarray | None = None) -> np.ndarray:
+    """`image` (float32) smeared along (du, dv) pixels (a normalised line kernel), into `dst` (or a new
+    array), or `image` itself when too short."""
     length = math.hypot(du, dv)
     if length < _MIN_BLUR_PX:
         return image
@@ -182,7 +218,7 @@ def _motion_blur(image: np.ndarray, du: float, dv: float) -> np.ndarray:
         du, dv = du * _MAX_BLUR_PX / length, dv * _MAX_BLUR_PX / length
     # Kernels on a quarter-pixel grid, built once each: building one costs more than applying it.
     kernel = _line_kernel(round(du * _KERNEL_STEPS), round(dv * _KERNEL_STEPS))
-    return cv2.filter2D(image, -1, kernel, borderType=cv2.BORDER_REPLICATE)
+    return cv2.filter2D(image, -1, kernel, dst=dst, borderType=cv2.BORDER_REPLICATE)
 
 
 _KERNEL_STEPS = 4  # Kernel grid: 1/4 pixel.

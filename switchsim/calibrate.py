@@ -112,7 +112,8 @@ def _labelling_world(seed: int):
 
 
 def labelled_frames(camera_model: str, frames: int, seed: int):
-    """Yield (rgb, ball_mask, ignore_mask) for `frames` seeded placements (see the module docstring)."""
+    """Yield (yuv, ball_mask, ignore_mask) for `frames` seeded placements (see the module docstring)."""
+    import cv2
     import mujoco
 
     from arena.dimensions import BALL_RADIUS
@@ -150,8 +151,8 @@ def labelled_frames(camera_model: str, frames: int, seed: int):
             mujoco.mj_forward(model, data)
             image = cameras.render(data, cam_name)
             spin = rng.normal(0.0, 1.0, 3)  # rad/s: a head in motion now and then blurs the edges.
-            if camera is not None:
-                image = camera.apply(image, spin)
+            # YUV, as the detectors read it: the camera model's native output, else OpenCV's conversion.
+            image = camera.sense(image, spin) if camera is not None else cv2.cvtColor(image, cv2.COLOR_RGB2YUV)
             blur = 0.0 if camera is None else math.hypot(*camera.blur_px(spin))
             ball = data.xpos[world.ball_body_id]
             cam_pos, cam_mat = data.cam_xpos[index.camera_id], data.cam_xmat[index.camera_id].reshape(3, 3)
@@ -181,7 +182,7 @@ def calibrate(camera_model: str = "ers7", frames: int = DEFAULT_FRAMES, seed: in
     from perception.colour_table import ColourTable, TableRule
 
     rule = TableRule()
-    ball, other = ColourTable.counts(labelled_frames(camera_model, frames, seed), rule.bits)
+    ball, other = ColourTable.counts(labelled_frames(camera_model, frames, seed), rule.bits, space="yuv")
     meta = {"camera_model": camera_model, "frames": frames, "seed": seed,
             "ball_pixels": int(ball.sum()), "other_pixels": int(other.sum())}
     return ColourTable.from_counts(ball, other, rule, meta)
@@ -191,7 +192,7 @@ _LANDMARK_EDGE_PX = 1  # Pixels either side of a class boundary left out (mixed 
 
 
 def landmark_frames(camera_model: str, frames: int, seed: int):
-    """Yield (rgb, {class: mask}, ignore_mask) for `frames` seeded placements (module docstring)."""
+    """Yield (yuv, {class: mask}, ignore_mask) for `frames` seeded placements (module docstring)."""
     import cv2
     import mujoco
 
@@ -232,8 +233,8 @@ def landmark_frames(camera_model: str, frames: int, seed: int):
             mujoco.mj_forward(model, data)
             image = cameras.render(data, cam_name)
             spin = rng.normal(0.0, 1.0, 3)
-            if camera is not None:
-                image = camera.apply(image, spin)
+            # YUV, as the detectors read it: the camera model's native output, else OpenCV's conversion.
+            image = camera.sense(image, spin) if camera is not None else cv2.cvtColor(image, cv2.COLOR_RGB2YUV)
             blur = 0.0 if camera is None else math.hypot(*camera.blur_px(spin))
             segmenter.update_scene(data, camera=cam_name)
             seg = segmenter.render()
@@ -257,4 +258,4 @@ def calibrate_landmarks(camera_model: str = "ers7", frames: int = DEFAULT_LANDMA
     from perception.landmark_colours import LandmarkColours
 
     meta = {"camera_model": camera_model, "frames": frames, "seed": seed}
-    return LandmarkColours.build(landmark_frames(camera_model, frames, seed), meta=meta)
+    return LandmarkColours.build(landmark_frames(camera_model, frames, seed), meta=meta, space="yuv")

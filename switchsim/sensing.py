@@ -78,7 +78,7 @@ class Sensing:
         self.camera_period = 1.0 / match.camera_hz
         self._next_frame = 0.0
         self.last_fallen = [False] * len(robots)
-        self.last_images: list[np.ndarray | None] = [None] * len(robots)
+        self.last_frames: list[CameraFrame | None] = [None] * len(robots)
         self.frames_rendered = 0
         self.render_seconds = 0.0  # Wall time the caller spent rendering or waiting for the camera thread.
         # The true ball (world x, y) when the frames handed over this tick were taken: scoring only.
@@ -218,11 +218,11 @@ class Sensing:
     def _attach(self, obs: list[Observation], images: dict, facts: list[dict], ball: np.ndarray,
                 spin: list[np.ndarray]) -> None:
         for i, o in enumerate(obs):
-            image = images[self._camera_names[i]]
+            image, space = images[self._camera_names[i]], "rgb"
             if self.camera_model is not None:  # In robot order: the noise draws are the same every run.
-                image = self.camera_model.apply(image, spin[i])
-            o.frame = CameraFrame(image=image, **facts[i])
-            self.last_images[i] = image
+                image, space = self.camera_model.sense(image, spin[i]), "yuv"  # The sensor's native YUV.
+            o.frame = CameraFrame(pixels=image, space=space, **facts[i])
+            self.last_frames[i] = o.frame
         self.frames_rendered += len(obs)
         self.frame_ball_truth = ball
 

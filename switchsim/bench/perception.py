@@ -32,7 +32,8 @@ and beacons from anywhere, a ball under the chin or pressed on the lens.
 Last, a micro-benchmark of the camera model alone: CPU milliseconds per
 frame (`time.process_time`), median over `--cost-repeats` applications to
 frames of the run, for a still camera, smears of 1, 3 and 6 pixels and the
-moving trials' own camera spins, interleaved.
+moving trials' own camera spins, interleaved; then, still and moving, the model
+with the detectors' conversion after it, from its YUV and through RGB.
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ from controllers.walk import HEAD_LOWER, HEAD_UPPER
 from models.ers7 import constants as c
 from perception.ball_estimate import camera_in_robot, estimate_ball
 from perception.camera_geometry import DEFAULT_INTRINSICS, camera_frame_from_mujoco
-from perception.colour_table import default_table
+from perception.colour_table import cells_of_yuv, default_table, yuv_cells
 from perception.detector import BallDetector
 from render.camera_model import CameraModel
 from render.head_cameras import HeadCameras
@@ -212,7 +213,10 @@ def _print_cost(samples: list[np.ndarray], repeats: int, spins: list[np.ndarray]
     Cases: a still camera, smears of `COST_SMEARS_PX`, and `moving` (the camera spins of the moving
     trials, in turn). The clock is the process's CPU time (`time.process_time`: every thread of this
     process, OpenCV's workers included; not the time spent waiting for a core), so a shared machine
-    inflates it far less than wall time; wall time is printed beside it."""
+    inflates it far less than wall time; wall time is printed beside it. The model is timed as a brain
+    gets its frames (`CameraModel.sense`, YUV); then, still and moving, with the detectors' conversion
+    after it (`cells_of_yuv`), beside the same through RGB (`apply` then `yuv_cells`: the round trip
+    the detectors' input took before the model handed over YUV)."""
     if not samples:
         return
     camera = CameraModel(np.random.default_rng(0))
@@ -220,22 +224,39 @@ def _print_cost(samples: list[np.ndarray], repeats: int, spins: list[np.ndarray]
     cases = [(f"{px:g} px", [(0.0, px / f_t, 0.0)]) for px in COST_SMEARS_PX]
     if spins:
         cases.append(("moving", spins))
-    cpu = [[] for _ in cases]
-    wall = [[] for _ in cases]
+    paths = {"sense": lambda image, spin: camera.sense(image, spin),
+             "sense + cells_of_yuv": lambda image, spin: cells_of_yuv(camera.sense(image, spin)),
+             "apply (RGB) + yuv_cells": lambda image, spin: yuv_cells(camera.apply(image, spin))}
+    jobs = [(name, "sense") for name, _ in cases]
+    for name, _ in (cases[0], cases[-1]):
+        jobs += [(name, "sense + cells_of_yuv"), (name, "apply (RGB) + yuv_cells")]
+    spins_of = dict(cases)
+    cpu = {job: [] for job in jobs}
+    wall = {job: [] for job in jobs}
     for i in range(repeats):
         image = samples[i % len(samples)]
-        for k, (_, case_spins) in enumerate(cases):
+        for job in jobs[i % len(jobs):] + jobs[:i % len(jobs)]:  # Interleaved, the order turning each round.
+            case_spins = spins_of[job[0]]
             spin = case_spins[i % len(case_spins)]
+            run = paths[job[1]]
             t0, c0 = time.perf_counter(), time.process_time()
-            camera.apply(image, spin)
-            cpu[k].append(time.process_time() - c0)
-            wall[k].append(time.perf_counter() - t0)
+            run(image, spin)
+            cpu[job].append(time.process_time() - c0)
+            wall[job].append(time.perf_counter() - t0)
+
+    def cell(job, times) -> str:
+        t = times[job]
+        return f"{np.median(t) * 1e3:.3f} (IQR {np.percentile(t, 25) * 1e3:.3f}–{np.percentile(t, 75) * 1e3:.3f})"
+
     for clock, times in (("CPU (process_time)", cpu), ("wall", wall)):
-        cells = ", ".join(f"{name} {np.median(t) * 1e3:.3f} (IQR {np.percentile(t, 25) * 1e3:.3f}–"
-                          f"{np.percentile(t, 75) * 1e3:.3f})" for (name, _), t in zip(cases, times))
-        print(f"camera model alone (ers7), {clock} ms a frame, median of {repeats} per case, interleaved: {cells}")
-    still = float(np.median(cpu[0])) * 1e3
-    moving = float(np.median(cpu[-1])) * 1e3 if spins else math.nan
+        cells = ", ".join(f"{name} {cell((name, 'sense'), times)}" for name, _ in cases)
+        print(f"camera model alone (ers7, sense), {clock} ms a frame, median of {repeats} per case, "
+              f"interleaved: {cells}")
+    for name in dict.fromkeys((cases[0][0], cases[-1][0])):
+        print(f"  {name}, CPU ms with the detectors' conversion: "
+              + "; ".join(f"{path} {cell((name, path), cpu)}" for path in list(paths)[1:]))
+    still = float(np.median(cpu[cases[0][0], "sense"])) * 1e3
+    moving = float(np.median(cpu[cases[-1][0], "sense"])) * 1e3 if spins else math.nan
     print(f"[cost ers7] camera model, CPU ms a frame: still {still:.3f} (target <= {TARGET_MODEL_MS} ms: "
           f"{_met(still <= TARGET_MODEL_MS)}), moving {moving:.3f} (target <= {TARGET_MODEL_MS} ms: "
           f"{_met(moving <= TARGET_MODEL_MS)}); the moving trials' smears: the camera spins of `moving` above")
@@ -298,12 +319,15 @@ def _measure(camera_model: str, motion: str, args, world, index, cameras, cam_na
         t1 = time.perf_counter()
         if len(samples) < 8 and not behind:
             samples.append(image.copy())
+        cells = None
         if camera is not None:
-            image = camera.apply(image, spin)
+            image = camera.sense(image, spin)  # YUV, as a brain gets it.
             blur_px.append(math.hypot(*camera.blur_px(spin)))
             spins.append(np.array(spin))
         t2 = time.perf_counter()
-        det = detector.detect(image)
+        if camera is not None:  # As a brain reads its frame: the YUV cells, no RGB in between.
+            cells = cells_of_yuv(image, detector.table.bits)
+        det = detector.detect(None if cells is not None else image, cells)
         t3 = time.perf_counter()
         render_s += t1 - t0
         model_s += t2 - t1

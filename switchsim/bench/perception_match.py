@@ -28,8 +28,10 @@ import mujoco
 import numpy as np
 
 from arena.dimensions import BALL_RADIUS
+from controllers.observation import CameraFrame
 from models.ers7 import constants as c
 from perception.camera_geometry import DEFAULT_INTRINSICS, camera_frame_from_mujoco
+from perception.colour_table import cells_of_yuv
 
 IN_VIEW, OUT_OF_VIEW, OTHER = "in view", "out of view", "other"
 NEAR_M = 2.0  # Metres: issue 15's detection target is within 2 m.
@@ -44,7 +46,8 @@ class MatchFrame:
     Attributes:
       t: capture time, game seconds.
       robot: the robot's name ("blue/2").
-      image: the (H, W, 3) uint8 RGB frame its brain got.
+      frame: the camera frame its brain got (`controllers.observation.CameraFrame`: its `yuv`, what
+        the detector reads, and its `image`, RGB).
       view: IN_VIEW, OUT_OF_VIEW or OTHER (see the module docstring).
       distance: ground distance from the camera to the ball, metres.
       uv, radius_px: the ball centre's true projection and apparent radius (pixels), or None behind the camera.
@@ -53,7 +56,7 @@ class MatchFrame:
 
     t: float
     robot: str
-    image: np.ndarray
+    frame: CameraFrame
     view: str
     distance: float
     uv: tuple[float, float] | None
@@ -129,7 +132,7 @@ def match_frames(camera_model: str, seed: int, seconds: float, every: int = 1, o
             t, rows = captures.pop(0)
             if state["count"] % every == 0:
                 for i, (view, distance, uv, radius, gap) in enumerate(rows):
-                    out.append(MatchFrame(t, match.names[i], sensors.last_images[i], view, distance, uv, radius,
+                    out.append(MatchFrame(t, match.names[i], sensors.last_frames[i], view, distance, uv, radius,
                                           gap))
             state["count"] += 1
         if match.data.time >= state["next"] - 1e-9:
@@ -165,7 +168,9 @@ def score(camera_model: str, seed: int, seconds: float, detector, progress: bool
     r = dict(frames=0, in_view=0, in_view_hit=0, near_in_view=0, near_hit=0, out_of_view=0, false_pos=0,
              detections=0, misplaced=0, lens=0, lens_hit=0)
     for f in match_frames(camera_model, seed, seconds, progress=progress):
-        found = detector.detect(f.image)
+        # As a brain reads it: the frame's YUV cells (an ERS-7 frame is YUV already, a render converted).
+        found = detector.detect(None, cells_of_yuv(f.frame.yuv, detector.table.bits)) \
+            if detector.table is not None else detector.detect(f.frame.image)
         r["frames"] += 1
         r["detections"] += found is not None
         if f.gap < LENS_M:
