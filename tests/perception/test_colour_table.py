@@ -88,3 +88,42 @@ def test_shipped_tables_share_one_cache_and_name_a_missing_file(tmp_path):
         load_shipped(tmp_path / "missing.npz", ColourTable.load, "thing", "make it")
     with pytest.raises(ValueError, match="camera model 'nope'"):
         default_landmark_colours("nope")
+
+
+def test_cells_of_a_yuv_frame_are_those_of_its_rgb():
+    """`cells_of_yuv` reads a YUV frame (the camera model's output) as `yuv_cells` reads its RGB, and a
+    table counted from YUV samples is the one counted from the same frames in RGB."""
+    import cv2
+
+    from perception.colour_table import cells_of_yuv, yuv_cells
+
+    rng = np.random.default_rng(8)
+    rgb = rng.integers(0, 256, (48, 40, 3), dtype=np.uint8)
+    yuv = cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV)
+    for bits in (4, 5, 8):
+        assert np.array_equal(cells_of_yuv(yuv, bits).index, yuv_cells(rgb, bits).index)
+    samples = [_scene(rng) for _ in range(3)]
+    as_rgb = ColourTable.build([(image, mask, None) for image, mask in samples])
+    as_yuv = ColourTable.build([(cv2.cvtColor(image, cv2.COLOR_RGB2YUV), mask, None) for image, mask in samples],
+                               space="yuv")
+    assert as_rgb == as_yuv and as_rgb.ball.any()
+    with pytest.raises(ValueError, match="YUV"):
+        cells_of_yuv(yuv.astype(np.float32))
+    with pytest.raises(ValueError, match="'rgb' or 'yuv'"):
+        ColourTable.build([(rgb, np.zeros(rgb.shape[:2], bool), None)], space="hsv")
+
+
+def test_a_detector_given_cells_needs_no_rgb_and_finds_the_same_ball():
+    """A brain hands the detector an ERS-7 frame's YUV cells and no RGB image (there is none)."""
+    import cv2
+
+    from perception.colour_table import cells_of_yuv
+
+    rng = np.random.default_rng(4)
+    image, disc = _scene(rng)
+    detector = BallDetector(table=ColourTable.build([(image, disc, None)]))
+    cells = cells_of_yuv(cv2.cvtColor(image, cv2.COLOR_RGB2YUV), detector.table.bits)
+    with_rgb, without = detector.detect(image), detector.detect(None, cells)
+    assert with_rgb is not None and without == with_rgb
+    with pytest.raises(ValueError, match="got nothing"):
+        detector.detect(None)

@@ -81,3 +81,33 @@ def test_a_smear_is_centred_on_the_point_it_blurs_and_as_long_as_the_turn(spin):
     assert np.average(rows, weights=w) == pytest.approx(80, abs=0.3)
     assert abs(float(cols.max() - cols.min()) - abs(du)) <= 2.5
     assert abs(float(rows.max() - rows.min()) - abs(dv)) <= 2.5
+
+
+def test_sense_gives_yuv_and_apply_the_same_frame_in_rgb():
+    """`sense` is the sensor's native YUV, what the detectors read; `apply` is it converted for eyes."""
+    import cv2
+
+    from render.camera_model import yuv_to_rgb
+
+    image = np.random.default_rng(5).integers(0, 256, (H, W, 3), dtype=np.uint8)
+    for spin in [(0.0, 0.0, 0.0), (1.0, 3.0, 0.0)]:
+        yuv = CameraModel(np.random.default_rng(2)).sense(image, spin)
+        rgb = CameraModel(np.random.default_rng(2)).apply(image, spin)
+        assert yuv.dtype == np.uint8 and yuv.shape == (H, W, 3)
+        np.testing.assert_array_equal(rgb, yuv_to_rgb(yuv))
+        np.testing.assert_array_equal(rgb, cv2.cvtColor(yuv, cv2.COLOR_YUV2RGB))
+
+
+def test_with_its_steps_neutral_the_model_is_opencvs_rgb_to_yuv():
+    """No saturation change, cast, fall-off or noise: `sense` is OpenCV's 8-bit RGB -> YUV to within
+    its rounding (the model converts in float, OpenCV in fixed point), so the shipped conversion and
+    the one folded into the model agree."""
+    import cv2
+
+    params = CameraParams(noise_sigma_yuv=(0.0, 0.0, 0.0), vignette_scale_px=1e9, chroma_extra=0.0,
+                          saturation=1.0, white_balance_uv=(0.0, 0.0))
+    image = np.random.default_rng(6).integers(0, 256, (H, W, 3), dtype=np.uint8)
+    out = CameraModel(np.random.default_rng(0), params=params).sense(image).astype(int)
+    ref = cv2.cvtColor(image, cv2.COLOR_RGB2YUV).astype(int)
+    assert np.abs(out - ref).max() <= 1
+    assert np.mean(out != ref) < 0.25  # OpenCV's fixed point rounds about 1 value in 9 the other way.
