@@ -105,8 +105,9 @@ class SelfLocaliser:
             neck_tilt, head_pan, head_nod = frame.joints[12:15]
             camera = camera_in_robot(neck_tilt, head_pan, head_nod, frame.trunk_height, frame.trunk_roll,
                                      frame.trunk_pitch)
-            shared = cells is not None and cells.bits == self.detector.colours.bits
-            self.last_percepts = self.detector.detect(None if shared else frame.image, camera, cells)
+            # The frame as its camera gave it: an ERS-7 frame's YUV is never turned into RGB whole.
+            rgb, yuv = (frame.pixels, None) if frame.space == "rgb" else (None, frame.pixels)
+            self.last_percepts = self.detector.detect(rgb, camera, cells, yuv=yuv)
             since = self.odometry.since(frame.t)
             if self.last_percepts:
                 self.mcl.update(self.last_percepts, since)

@@ -51,7 +51,7 @@ import numpy as np
 from arena.dimensions import (BEACON_BAND_HEIGHT, BEACON_RADIUS, DEFAULT_FIELD, GOAL_CROSSBAR_THICKNESS,
                               GOAL_POST_RADIUS, FieldDimensions)
 from perception.camera_geometry import DEFAULT_INTRINSICS, Intrinsics, Pose
-from perception.colour_table import YuvCells
+from perception.colour_table import YuvCells, cells_of_yuv
 from perception.landmark_map import Landmark, LandmarkMap, landmark_map  # noqa: F401 - re-exported
 from perception.landmark_colours import PINK, SKY_BLUE, YELLOW, LandmarkColours, default_landmark_colours
 
@@ -174,16 +174,22 @@ class LandmarkDetector:
         self._tan_high = math.tan(min(c.max_elevation + c.elevation_margin, math.pi / 2 - 1e-6))
         self._row_t: dict[int, np.ndarray] = {}
 
-    def detect(self, rgb: np.ndarray | None, camera: Pose, cells: YuvCells | None = None) -> list[LandmarkPercept]:
+    def detect(self, rgb: np.ndarray | None, camera: Pose, cells: YuvCells | None = None,
+               yuv: np.ndarray | None = None) -> list[LandmarkPercept]:
         """Every beacon and goal post seen in `rgb`, taken from `camera` (its pose in the robot frame).
 
         `cells`: the same frame already converted for the colour tables
         (`perception.colour_table.yuv_cells` or `cells_of_yuv`, shared with the ball detector), or None
-        to convert here; with `cells` of the tables' bits, `rgb` may be None."""
+        to convert here. `yuv`: the frame in YUV instead of `rgb` (an ERS-7 camera frame: the camera
+        model's native output), which is then never converted whole: only the few pixels beside a goal
+        post that the occlusion test reads are turned into RGB."""
+        if rgb is None and yuv is None:
+            raise ValueError("LandmarkDetector.detect needs the frame: an RGB image or its YUV")
+        image, space = (rgb, "rgb") if rgb is not None else (yuv, "yuv")
         usable = cells is not None and cells.bits == self.colours.bits
-        if rgb is None and not usable:
-            raise ValueError("LandmarkDetector.detect needs an RGB image or YUV cells of its tables' bits")
-        height, width = cells.index.shape if usable else rgb.shape[:2]
+        if not usable and space == "yuv":
+            cells, usable = cells_of_yuv(yuv, self.colours.bits), True
+        height, width = image.shape[:2]
         v0, v1 = self._rows(camera, height)
         if v1 <= v0:
             return []
@@ -214,7 +220,7 @@ class LandmarkDetector:
         for label in (SKY_BLUE, YELLOW):
             rest = [b for b in coloured if b.label == label and (b.label, b.index) not in used]
             if rest:
-                out.extend(self._goal(rest, components[label], camera, width, height, rgb))
+                out.extend(self._goal(rest, components[label], camera, width, height, image, space))
         return out
 
     def _rows(self, camera: Pose, height: int) -> tuple[int, int]:
@@ -298,14 +304,17 @@ class LandmarkDetector:
         # off the trunk's centre, so a far-point bearing from the camera is close enough.
         return math.atan2(ray[1], ray[0])
 
-    def _occluded(self, rgb: np.ndarray, column: int, side: str, top: int, bottom: int) -> bool:
+    def _occluded(self, image: np.ndarray, space: str, column: int, side: str, top: int, bottom: int) -> bool:
         """Whether the columns just outside a goal's edge are mostly robot-white (upper part: the
-        carpet's lines run by the post's foot)."""
-        lo, hi = (max(column - 3, 0), column) if side == "left" else (column + 1, min(column + 4, rgb.shape[1]))
+        carpet's lines run by the post's foot). `image` is in `space` ("rgb" or "yuv"); the test reads RGB."""
+        lo, hi = (max(column - 3, 0), column) if side == "left" else (column + 1, min(column + 4, image.shape[1]))
         if hi <= lo:
             return False
         rows = slice(top, max(top + 1, top + int(0.6 * (bottom - top + 1))))
-        patch = rgb[rows, lo:hi].astype(np.int16)
+        patch = image[rows, lo:hi]
+        if space == "yuv":  # The same pixels as the whole frame's conversion would give: it is per pixel.
+            patch = cv2.cvtColor(np.ascontiguousarray(patch), cv2.COLOR_YUV2RGB)
+        patch = patch.astype(np.int16)
         white = (patch.min(axis=2) > 150) & (patch.max(axis=2) - patch.min(axis=2) < 45)
         return bool(white.mean() >= self.config.occluder_share)
 
@@ -339,7 +348,7 @@ class LandmarkDetector:
                                float((v_top + v_bottom) / 2), cut_side or cut_vertical)
 
     def _goal(self, blobs: list[_Blob], component, camera: Pose, width: int, height: int,
-              rgb: np.ndarray) -> list[LandmarkPercept]:
+              image: np.ndarray, space: str) -> list[LandmarkPercept]:
         c = self.config
         blobs = [b for b in blobs if b.pixels >= c.min_goal_pixels]
         if not blobs:
@@ -377,7 +386,7 @@ class LandmarkDetector:
             if len(rows) == 0 or (rows[-1] - rows[0] + 1) < c.post_ratio * tallest:
                 continue  # Shorter than the goal: a part hidden behind something, not the post.
             v_top, v_bottom = rows[0] - 0.5, rows[-1] + 0.5
-            if self._occluded(rgb, column, image_side, rows[0], rows[-1]):
+            if self._occluded(image, space, column, image_side, rows[0], rows[-1]):
                 continue  # A robot stands beside the goal's edge: that edge may be the robot's, not the post.
             touches = rows[0] == 0 or rows[-1] == height - 1
             # Facing the -x goal from the field, the robot's left is world -y; facing +x, +y.

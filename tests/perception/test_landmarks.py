@@ -22,10 +22,11 @@ from arena import composer  # noqa: E402
 from controllers.head import HeadTracker  # noqa: E402
 from controllers.walk import HEAD_LOWER, HEAD_UPPER  # noqa: E402
 from perception.ball_estimate import camera_in_robot  # noqa: E402
+from perception.colour_table import cells_of_yuv  # noqa: E402
 from perception.landmark_colours import (CLASSES, LandmarkColours, default_landmark_colours,  # noqa: E402
                                          landmark_table_path)
 from perception.landmarks import LandmarkConfig, LandmarkDetector, landmark_map  # noqa: E402
-from render.camera_model import CameraModel  # noqa: E402
+from render.camera_model import CameraModel, yuv_to_rgb  # noqa: E402
 from render.head_cameras import HeadCameras  # noqa: E402
 
 LMAP = landmark_map()
@@ -45,8 +46,9 @@ def field():
     cameras.close()
 
 
-def _shoot(field, pose, look, camera_model=None, jitter=(0.0, 0.0)):
-    """Render blue/2 standing at `pose` (world) with its head aimed at `look` (x, y, z)."""
+def _shoot(field, pose, look, camera_model=None, jitter=(0.0, 0.0), yuv=False):
+    """Render blue/2 standing at `pose` (world) with its head aimed at `look` (x, y, z); with `yuv`,
+    the camera model's YUV (what a brain reads) instead of its RGB."""
     world, data, slot, index, name, cameras = field
     world.place_robot(data, slot, pose)
     head = index.joint_qpos[12:15]
@@ -54,7 +56,7 @@ def _shoot(field, pose, look, camera_model=None, jitter=(0.0, 0.0)):
     mujoco.mj_forward(world.model, data)
     image = cameras.render(data, name)
     if camera_model is not None:
-        image = camera_model.apply(image, np.zeros(3))
+        image = (camera_model.sense if yuv else camera_model.apply)(image, np.zeros(3))
     trunk = data.xpos[index.trunk_body_id]
     q = data.qpos[index.joint_qpos]
     camera = camera_in_robot(q[12], q[13], q[14], float(trunk[2]))
@@ -77,9 +79,12 @@ def test_landmarks_seen_on_rendered_frames_are_the_true_ones(field):
     ranged = 0
     for k in range(40):
         pose = (rng.uniform(-2.4, 2.4), rng.uniform(-1.5, 1.5), rng.uniform(-math.pi, math.pi))
-        image, camera, robot = _shoot(field, pose, targets[k % len(targets)], camera_model,
-                                      jitter=rng.normal(0.0, [0.05, 0.15]))
-        for p in detector.detect(image, camera):
+        yuv, camera, robot = _shoot(field, pose, targets[k % len(targets)], camera_model,
+                                    jitter=rng.normal(0.0, [0.05, 0.15]), yuv=True)
+        found = detector.detect(None, camera, yuv=yuv)  # As a brain reads an ERS-7 frame: YUV, no RGB.
+        # The same as reading its RGB (the occlusion test converts only the pixels it reads).
+        assert found == detector.detect(yuv_to_rgb(yuv), camera, cells_of_yuv(yuv))
+        for p in found:
             bearing, distance = _truth(p.name, robot)
             error = (p.bearing - bearing + math.pi) % (2 * math.pi) - math.pi
             # A misnamed landmark, or one made of a robot or the ball, would be far off.
