@@ -183,23 +183,13 @@ class ColourTable:
 
     def save(self, path) -> None:
         """Write the table as a compressed .npz (a few kilobytes)."""
-        path = pathlib.Path(path)
-        np.savez_compressed(path, ball=np.packbits(self.ball.ravel()), bits=np.int64(self.bits),
-                            meta=np.array(json.dumps(self.meta, sort_keys=True)))
+        save_cubes(path, self.bits, {"ball": self.ball}, self.meta)
 
     @classmethod
     def load(cls, path) -> "ColourTable":
         """Read a table written by `save`; a missing or malformed file raises ValueError naming it."""
-        path = pathlib.Path(path)
-        try:
-            with np.load(path, allow_pickle=False) as f:
-                bits = int(f["bits"])
-                side = 1 << bits
-                ball = np.unpackbits(f["ball"])[:side ** 3].astype(bool).reshape(side, side, side)
-                meta = json.loads(str(f["meta"]))
-        except (OSError, KeyError, ValueError) as e:
-            raise ValueError(f"cannot read colour table {str(path)!r}: {e}") from None
-        return cls(ball, bits, meta)
+        bits, cubes, meta = load_cubes(path, ["ball"], "colour table")
+        return cls(cubes["ball"], bits, meta)
 
     def __eq__(self, other) -> bool:
         return isinstance(other, ColourTable) and self.bits == other.bits and np.array_equal(self.ball, other.ball)
@@ -217,6 +207,29 @@ def _cell_index(image: np.ndarray, shift: int, bits: int, space: str = "rgb") ->
     index |= yuv[..., 1].astype(np.intp) << bits
     index |= yuv[..., 2]
     return index
+
+
+def save_cubes(path, bits: int, cubes: dict[str, np.ndarray], meta: dict) -> None:
+    """Write bool cubes of one `bits` (each packed 8 cells a byte, under its key) and `meta` (JSON)
+    as one compressed .npz: the file format of `ColourTable.save` and `LandmarkColours.save`."""
+    arrays = {key: np.packbits(np.asarray(cube, dtype=bool).ravel()) for key, cube in cubes.items()}
+    np.savez_compressed(pathlib.Path(path), bits=np.int64(bits), meta=np.array(json.dumps(meta, sort_keys=True)),
+                        **arrays)
+
+
+def load_cubes(path, keys: Iterable[str], what: str) -> tuple[int, dict[str, np.ndarray], dict]:
+    """(bits, {key: (2**bits,)*3 bool cube}, meta) of a file `save_cubes` wrote; a missing or malformed
+    file raises ValueError naming `what` and the path."""
+    path = pathlib.Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            bits = int(f["bits"])
+            side = 1 << bits
+            cubes = {key: np.unpackbits(f[key])[:side ** 3].astype(bool).reshape(side, side, side) for key in keys}
+            meta = json.loads(str(f["meta"]))
+    except (OSError, KeyError, ValueError) as e:
+        raise ValueError(f"cannot read {what} {str(path)!r}: {e}") from None
+    return bits, cubes, meta
 
 
 def table_path(camera_model: str) -> pathlib.Path:

@@ -20,12 +20,12 @@ two classes. Shipped: `perception/tables/landmarks-<camera model>.npz`
 
 from __future__ import annotations
 
-import json
 import pathlib
 
 import numpy as np
 
-from perception.colour_table import TABLES_DIR, ColourTable, TableRule, YuvCells, _cell_index, load_shipped, packed_lut, yuv_cells
+from perception.colour_table import (TABLES_DIR, ColourTable, TableRule, YuvCells, _cell_index, load_cubes,
+                                    load_shipped, packed_lut, save_cubes, yuv_cells)
 
 CLASSES = ("beacon_pink", "goal_sky_blue", "goal_yellow")  # Class k is label k + 1 in `classify`.
 PINK, SKY_BLUE, YELLOW = 1, 2, 3  # Label values.
@@ -99,24 +99,13 @@ class LandmarkColours:
 
     def save(self, path) -> None:
         """One compressed .npz with every class's packed table."""
-        arrays = {f"table_{name}": np.packbits(t.ball.ravel()) for name, t in self.tables.items()}
-        np.savez_compressed(pathlib.Path(path), bits=np.int64(self.bits),
-                            meta=np.array(json.dumps(self.meta, sort_keys=True)), **arrays)
+        save_cubes(path, self.bits, {f"table_{name}": t.ball for name, t in self.tables.items()}, self.meta)
 
     @classmethod
     def load(cls, path) -> "LandmarkColours":
         """Read what `save` wrote; a missing or malformed file raises ValueError naming it."""
-        path = pathlib.Path(path)
-        try:
-            with np.load(path, allow_pickle=False) as f:
-                bits = int(f["bits"])
-                side = 1 << bits
-                tables = {name: ColourTable(np.unpackbits(f[f"table_{name}"])[:side ** 3].reshape(side, side, side),
-                                            bits, {"class": name}) for name in CLASSES}
-                meta = json.loads(str(f["meta"]))
-        except (OSError, KeyError, ValueError) as e:
-            raise ValueError(f"cannot read landmark colour tables {str(path)!r}: {e}") from None
-        return cls(tables, meta)
+        bits, cubes, meta = load_cubes(path, [f"table_{name}" for name in CLASSES], "landmark colour tables")
+        return cls({name: ColourTable(cubes[f"table_{name}"], bits, {"class": name}) for name in CLASSES}, meta)
 
     def __eq__(self, other) -> bool:
         return isinstance(other, LandmarkColours) and all(self.tables[c] == other.tables[c] for c in CLASSES)

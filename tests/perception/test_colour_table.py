@@ -127,3 +127,20 @@ def test_a_detector_given_cells_needs_no_rgb_and_finds_the_same_ball():
     assert with_rgb is not None and without == with_rgb
     with pytest.raises(ValueError, match="got nothing"):
         detector.detect(None)
+
+
+def test_both_kinds_of_table_file_round_trip_and_a_file_of_the_other_kind_is_refused(tmp_path):
+    """`ColourTable` and `LandmarkColours` share one file format (`save_cubes` / `load_cubes`)."""
+    from perception.landmark_colours import LandmarkColours, default_landmark_colours
+
+    marks = default_landmark_colours("ers7")
+    marks.save(tmp_path / "marks.npz")
+    again = LandmarkColours.load(tmp_path / "marks.npz")
+    assert again == marks and again.meta == marks.meta
+    ball = default_table("ers7")
+    ball.save(tmp_path / "ball.npz")
+    assert ColourTable.load(tmp_path / "ball.npz") == ball
+    with pytest.raises(ValueError, match="cannot read colour table .*marks.npz"):
+        ColourTable.load(tmp_path / "marks.npz")
+    with pytest.raises(ValueError, match="cannot read landmark colour tables .*ball.npz"):
+        LandmarkColours.load(tmp_path / "ball.npz")
