@@ -111,16 +111,20 @@ def _labelling_world(seed: int):
     return rng, camera_rng, world, model, data, slot, index, cameras
 
 
-def labelled_frames(camera_model: str, frames: int, seed: int):
-    """Yield (yuv, ball_mask, ignore_mask) for `frames` seeded placements (see the module docstring)."""
+def _seeded_views(camera_model: str, frames: int, seed: int, aim):
+    """The placement loop both labellers share: for each of `frames` seeded placements, blue/2 put
+    anywhere on the field, `aim(rng, view, pose)` placing what it needs (the ball) and giving the
+    head's look angles (clipped to the head's range) or None (the head aimed anywhere), the head
+    camera rendered and passed through the camera model with a seeded spin. Yields (view, yuv, blur):
+    `view` the world, model, data, blue/2's index and camera name (one object, updated); `yuv` the
+    frame in YUV, as the detectors read it; `blur` the smear, pixels. The generator's draws, in
+    order: robot x, y, heading; `aim`'s; the head's (if `aim` gave None); the spin."""
+    import types
+
     import cv2
     import mujoco
 
-    from arena.dimensions import BALL_RADIUS
-    from controllers.head import HeadTracker
     from controllers.walk import HEAD_LOWER, HEAD_UPPER
-    from models.ers7 import constants as c
-    from perception.camera_geometry import DEFAULT_INTRINSICS, camera_frame_from_mujoco
     from render.camera_model import CameraModel
 
     rng, camera_rng, world, model, data, slot, index, cameras = _labelling_world(seed)
@@ -129,52 +133,71 @@ def labelled_frames(camera_model: str, frames: int, seed: int):
     head_qpos = index.joint_qpos[12:15]
     lo, hi = HEAD_LOWER, HEAD_UPPER
     half_x, half_y = world.dims.length / 2 - 0.2, world.dims.width / 2 - 0.2
-    rows, cols = np.mgrid[0:c.CAMERA_HEIGHT, 0:c.CAMERA_WIDTH]
-    f = DEFAULT_INTRINSICS.focal_px
-    geom_id = np.zeros(1, dtype=np.int32)
-    own_head = int(model.cam_bodyid[index.camera_id])  # The ray starts inside the head...
+    view = types.SimpleNamespace(world=world, model=model, data=data, index=index, cam_name=cam_name,
+                                 half_x=half_x, half_y=half_y)
     try:
         for _ in range(frames):
             x, y = rng.uniform(-half_x, half_x), rng.uniform(-half_y, half_y)
             heading = rng.uniform(-math.pi, math.pi)
             world.place_robot(data, slot, (x, y, heading))
-            d = rng.uniform(0.12, 3.5)
-            bearing = heading + (rng.uniform(-0.7, 0.7) if rng.random() < 0.75 else rng.uniform(-math.pi, math.pi))
-            bx = float(np.clip(x + d * math.cos(bearing), -half_x, half_x))
-            by = float(np.clip(y + d * math.sin(bearing), -half_y, half_y))
-            world.place_ball(data, bx, by)
-            if rng.random() < 0.6:  # Look near the ball (it lands all over the picture), else anywhere.
-                look = HeadTracker.aim((x, y, heading), (bx, by, BALL_RADIUS)) + rng.normal(0.0, [0.1, 0.15, 0.0])
-                data.qpos[head_qpos] = np.clip(look, lo, hi)
-            else:
-                data.qpos[head_qpos] = rng.uniform(lo, hi)
+            look = aim(rng, view, (x, y, heading))
+            data.qpos[head_qpos] = np.clip(look, lo, hi) if look is not None else rng.uniform(lo, hi)
             mujoco.mj_forward(model, data)
             image = cameras.render(data, cam_name)
             spin = rng.normal(0.0, 1.0, 3)  # rad/s: a head in motion now and then blurs the edges.
             # YUV, as the detectors read it: the camera model's native output, else OpenCV's conversion.
-            image = camera.sense(image, spin) if camera is not None else cv2.cvtColor(image, cv2.COLOR_RGB2YUV)
+            yuv = camera.sense(image, spin) if camera is not None else cv2.cvtColor(image, cv2.COLOR_RGB2YUV)
             blur = 0.0 if camera is None else math.hypot(*camera.blur_px(spin))
-            ball = data.xpos[world.ball_body_id]
-            cam_pos, cam_mat = data.cam_xpos[index.camera_id], data.cam_xmat[index.camera_id].reshape(3, 3)
-            rel = camera_frame_from_mujoco(cam_mat).T @ (ball - cam_pos)
-            uv = DEFAULT_INTRINSICS.project(rel)
-            ball_mask = np.zeros(rows.shape, dtype=bool)
-            ignore = np.zeros(rows.shape, dtype=bool)
-            if uv is not None and rel[0] > BALL_RADIUS:
-                radius = f * BALL_RADIUS / math.sqrt(max(rel @ rel - BALL_RADIUS ** 2, 1e-9))
-                r_px = np.hypot(cols - uv[0], rows - uv[1])
-                band = _OUTLINE_BAND_PX + blur
-                direction = (ball - cam_pos) / np.linalg.norm(ball - cam_pos)
-                hit = mujoco.mj_ray(model, data, cam_pos, direction, None, 1, own_head, geom_id)
-                hidden = hit >= 0 and geom_id[0] != world.ball_geom_id
-                if hidden:
-                    ignore = r_px <= radius + band
-                else:
-                    ball_mask = r_px < radius - band
-                    ignore = (r_px >= radius - band) & (r_px <= radius + band)
-            yield image, ball_mask, ignore
+            yield view, yuv, blur
     finally:
         cameras.close()
+
+
+def labelled_frames(camera_model: str, frames: int, seed: int):
+    """Yield (yuv, ball_mask, ignore_mask) for `frames` seeded placements (see the module docstring)."""
+    import mujoco
+
+    from arena.dimensions import BALL_RADIUS
+    from controllers.head import HeadTracker
+    from models.ers7 import constants as c
+    from perception.camera_geometry import DEFAULT_INTRINSICS, camera_frame_from_mujoco
+
+    def place_ball_and_aim(rng, view, pose):
+        x, y, heading = pose
+        d = rng.uniform(0.12, 3.5)
+        bearing = heading + (rng.uniform(-0.7, 0.7) if rng.random() < 0.75 else rng.uniform(-math.pi, math.pi))
+        bx = float(np.clip(x + d * math.cos(bearing), -view.half_x, view.half_x))
+        by = float(np.clip(y + d * math.sin(bearing), -view.half_y, view.half_y))
+        view.world.place_ball(view.data, bx, by)
+        if rng.random() < 0.6:  # Look near the ball (it lands all over the picture), else anywhere.
+            return HeadTracker.aim(pose, (bx, by, BALL_RADIUS)) + rng.normal(0.0, [0.1, 0.15, 0.0])
+        return None
+
+    rows, cols = np.mgrid[0:c.CAMERA_HEIGHT, 0:c.CAMERA_WIDTH]
+    f = DEFAULT_INTRINSICS.focal_px
+    geom_id = np.zeros(1, dtype=np.int32)
+    for view, image, blur in _seeded_views(camera_model, frames, seed, place_ball_and_aim):
+        world, model, data, index = view.world, view.model, view.data, view.index
+        own_head = int(model.cam_bodyid[index.camera_id])  # The ray starts inside the head...
+        ball = data.xpos[world.ball_body_id]
+        cam_pos, cam_mat = data.cam_xpos[index.camera_id], data.cam_xmat[index.camera_id].reshape(3, 3)
+        rel = camera_frame_from_mujoco(cam_mat).T @ (ball - cam_pos)
+        uv = DEFAULT_INTRINSICS.project(rel)
+        ball_mask = np.zeros(rows.shape, dtype=bool)
+        ignore = np.zeros(rows.shape, dtype=bool)
+        if uv is not None and rel[0] > BALL_RADIUS:
+            radius = f * BALL_RADIUS / math.sqrt(max(rel @ rel - BALL_RADIUS ** 2, 1e-9))
+            r_px = np.hypot(cols - uv[0], rows - uv[1])
+            band = _OUTLINE_BAND_PX + blur
+            direction = (ball - cam_pos) / np.linalg.norm(ball - cam_pos)
+            hit = mujoco.mj_ray(model, data, cam_pos, direction, None, 1, own_head, geom_id)
+            hidden = hit >= 0 and geom_id[0] != world.ball_geom_id
+            if hidden:
+                ignore = r_px <= radius + band
+            else:
+                ball_mask = r_px < radius - band
+                ignore = (r_px >= radius - band) & (r_px <= radius + band)
+        yield image, ball_mask, ignore
 
 
 def calibrate(camera_model: str = "ers7", frames: int = DEFAULT_FRAMES, seed: int = DEFAULT_SEED):
@@ -200,43 +223,30 @@ def landmark_frames(camera_model: str, frames: int, seed: int):
     from models.ers7 import constants as c
     from perception.landmark_colours import CLASSES
     from perception.landmarks import landmark_map
-    from render.camera_model import CameraModel
 
-    rng, camera_rng, world, model, data, slot, index, cameras = _labelling_world(seed)
-    cam_name = model.camera(index.camera_id).name
-    segmenter = mujoco.Renderer(model, c.CAMERA_HEIGHT, c.CAMERA_WIDTH)
-    segmenter.enable_segmentation_rendering()
-    camera = CameraModel(camera_rng) if camera_model == "ers7" else None
-    class_of_geom = np.zeros(model.ngeom + 1, dtype=np.uint8)  # Index -1 (nothing) -> 0 via the +1 shift.
-    for label, name in enumerate(CLASSES, start=1):
-        geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"static_{name}")
-        if geom < 0:
-            raise RuntimeError(f"the arena has no merged geom static_{name} to label from")
-        class_of_geom[geom + 1] = label
     targets = [(lm.x, lm.y, 0.3) for lm in landmark_map().beacons] + [(-2.7, 0.0, 0.15), (2.7, 0.0, 0.15)]
-    head_qpos = index.joint_qpos[12:15]
-    from controllers.walk import HEAD_LOWER, HEAD_UPPER
-    lo, hi = HEAD_LOWER, HEAD_UPPER
-    half_x, half_y = world.dims.length / 2 - 0.2, world.dims.width / 2 - 0.2
+
+    def aim_near_a_landmark(rng, view, pose):
+        if rng.random() < 0.75:  # Look near a landmark, else anywhere.
+            tx, ty, tz = targets[rng.integers(len(targets))]
+            return HeadTracker.aim(pose, (tx, ty, tz)) + rng.normal(0.0, [0.1, 0.25, 0.0])
+        return None
+
     kernel = np.ones((3, 3), np.uint8)
+    segmenter = class_of_geom = None
     try:
-        for _ in range(frames):
-            x, y = rng.uniform(-half_x, half_x), rng.uniform(-half_y, half_y)
-            heading = rng.uniform(-math.pi, math.pi)
-            world.place_robot(data, slot, (x, y, heading))
-            if rng.random() < 0.75:  # Look near a landmark, else anywhere.
-                tx, ty, tz = targets[rng.integers(len(targets))]
-                look = HeadTracker.aim((x, y, heading), (tx, ty, tz)) + rng.normal(0.0, [0.1, 0.25, 0.0])
-                data.qpos[head_qpos] = np.clip(look, lo, hi)
-            else:
-                data.qpos[head_qpos] = rng.uniform(lo, hi)
-            mujoco.mj_forward(model, data)
-            image = cameras.render(data, cam_name)
-            spin = rng.normal(0.0, 1.0, 3)
-            # YUV, as the detectors read it: the camera model's native output, else OpenCV's conversion.
-            image = camera.sense(image, spin) if camera is not None else cv2.cvtColor(image, cv2.COLOR_RGB2YUV)
-            blur = 0.0 if camera is None else math.hypot(*camera.blur_px(spin))
-            segmenter.update_scene(data, camera=cam_name)
+        for view, image, blur in _seeded_views(camera_model, frames, seed, aim_near_a_landmark):
+            model = view.model
+            if segmenter is None:  # The labelling world's model: made on the first frame.
+                segmenter = mujoco.Renderer(model, c.CAMERA_HEIGHT, c.CAMERA_WIDTH)
+                segmenter.enable_segmentation_rendering()
+                class_of_geom = np.zeros(model.ngeom + 1, dtype=np.uint8)  # Index -1 (nothing) -> 0 via the +1 shift.
+                for label, name in enumerate(CLASSES, start=1):
+                    geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"static_{name}")
+                    if geom < 0:
+                        raise RuntimeError(f"the arena has no merged geom static_{name} to label from")
+                    class_of_geom[geom + 1] = label
+            segmenter.update_scene(view.data, camera=view.cam_name)
             seg = segmenter.render()
             geoms = np.where(seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM), seg[..., 0], -1)
             labels = class_of_geom[geoms + 1]
@@ -248,8 +258,8 @@ def landmark_frames(camera_model: str, frames: int, seed: int):
             masks = {name: labels == label for label, name in enumerate(CLASSES, start=1)}
             yield image, masks, ignore
     finally:
-        cameras.close()
-        segmenter.close()
+        if segmenter is not None:
+            segmenter.close()
 
 
 def calibrate_landmarks(camera_model: str = "ers7", frames: int = DEFAULT_LANDMARK_FRAMES,
