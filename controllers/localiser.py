@@ -83,7 +83,7 @@ class SelfLocaliser:
         """Update from this period's observation; write the estimate into `obs.pose` (and the new
         frame's pose at capture). Returns the estimate's (position std m, heading std rad).
 
-        `cells`: the frame already converted for the colour tables (`perception.colour_table.yuv_cells`,
+        `cells`: the frame already converted for the colour tables (`perception.colour_table.cells_of_yuv`,
         shared with the ball detector), or None to convert it here."""
         t0, c0 = time.perf_counter(), time.thread_time()
         t = obs.t
@@ -107,7 +107,9 @@ class SelfLocaliser:
             camera = camera_in_robot(neck_tilt, head_pan, head_nod, frame.trunk_height, frame.trunk_roll,
                                      frame.trunk_pitch)
             self._camera = (frame, camera)
-            self.last_percepts = self.detector.detect(frame.image, camera, cells)
+            # The frame as its camera gave it: an ERS-7 frame's YUV is never turned into RGB whole.
+            rgb, yuv = (frame.pixels, None) if frame.space == "rgb" else (None, frame.pixels)
+            self.last_percepts = self.detector.detect(rgb, camera, cells, yuv=yuv)
             since = self.odometry.since(frame.t)
             if self.last_percepts:
                 self.mcl.update(self.last_percepts, since)
