@@ -45,6 +45,17 @@ uncertainty (issue 14). The session's speed-ups (the team's body sensors in one
 read, the walk's and head tracker's arithmetic, the shared YUV conversion) and
 the split of `coordination/world_model.py` left their parents' hashes unchanged.
 
+They were re-recorded a fifth time, once, after session 7's changes had all
+landed together. Two change play on purpose, in camera perception only: a lost
+robot scans the whole pan for landmarks instead of glancing from a wrong
+estimate (issue 14), and the ERS-7 camera model hands the detectors its native
+YUV, with the ers7 colour tables rebuilt by `switchsim calibrate` on it (issue
+15). The `global`, `global-physics-thread`, `4v4-league` and `every-verb` cases
+changed in their `summary` hash only: ball touches are now counted at every
+physics step (first touch and possession; issue 13), and the summary no longer
+carries the `referee_stand_ups` counter, which nothing fed. Their `qpos`,
+traces, events and role switches are unchanged.
+
 A branch that changes play on purpose (a new skill, a retuned walk, another
 allocation) must update them, and say in its commit message why the match
 changed. Print the current ones with
@@ -153,7 +164,7 @@ CASES = {
     "every-verb": lambda: _play_scenario(_every_verb()),
 }
 
-# Recorded after session 6's changes of play (see the module docstring).
+# Recorded after session 7's changes (see the module docstring).
 EXPECTED: dict[str, dict[str, str]] = {
     'global': {
         "qpos": "efa269da5514b190",
@@ -171,25 +182,25 @@ EXPECTED: dict[str, dict[str, str]] = {
         "trace.targets": "c07d64f568e980c9",
         "events": "dfe849b84bc8da65",
         "role_switches": "{\"blue/1\": 0, \"blue/2\": 0, \"blue/3\": 1, \"blue/4\": 1}",
-        "summary": "66fa5988ec9a1ea8"
+        "summary": "f4f87530771c7785"
     },
     'camera': {
-        "qpos": "54014afecf33b535",
+        "qpos": "9d8715adf7b35d8b",
         "time": "19.999999999999794",
-        "trace.ball": "76f29e4728a0152e",
-        "trace.ball_estimates": "2e6023f8b4cf2272",
-        "trace.pose_estimates": "990c137cddb81f34",
-        "trace.pose_std": "b2457fb90fc9e9b0",
-        "trace.poses": "64c2b34525f77209",
-        "trace.qpos": "eaa9e3d19e2aba01",
+        "trace.ball": "c19ff71022927fc9",
+        "trace.ball_estimates": "5995df8b66457a61",
+        "trace.pose_estimates": "b8fbc3587b65078f",
+        "trace.pose_std": "e997679daf07548b",
+        "trace.poses": "9b8efd20ea45ee7d",
+        "trace.qpos": "1920728fcc58b734",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "1ca3b1bbe8dddd75",
+        "trace.roles": "5bdafdcc37fd2e74",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "9680d8d880755e0f",
-        "events": "3a696531307f8cd0",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 0, \"blue/3\": 1, \"blue/4\": 1}",
-        "summary": "2a02443e74be14c1"
+        "trace.targets": "7001551e068ae99f",
+        "events": "1b2ede792dce0bdf",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 3, \"blue/4\": 3}",
+        "summary": "da870c6ca0d34b72"
     },
     'global-physics-thread': {
         "qpos": "a4d0273d8b26f6aa",
@@ -207,7 +218,7 @@ EXPECTED: dict[str, dict[str, str]] = {
         "trace.targets": "a69f4e493f585bbb",
         "events": "c687db0b13fb0dd3",
         "role_switches": "{\"blue/1\": 0, \"blue/2\": 0, \"blue/3\": 1, \"blue/4\": 1}",
-        "summary": "51903c4ccaa784bd"
+        "summary": "03fd52aef3d0051d"
     },
     '4v4-league': {
         "qpos": "f750e5c45cc4f949",
@@ -225,43 +236,43 @@ EXPECTED: dict[str, dict[str, str]] = {
         "trace.targets": "2046859c8ead9962",
         "events": "cf9ef8b608b82744",
         "role_switches": "{\"blue/1\": 0, \"blue/2\": 0, \"blue/3\": 1, \"blue/4\": 1, \"red/1\": 0, \"red/2\": 1, \"red/3\": 2, \"red/4\": 2}",
-        "summary": "f986056486e60958"
+        "summary": "c7c8d0d9abf7049e"
     },
     'boxes-camera': {
-        "qpos": "921ef1e7294f0d41",
+        "qpos": "d140f934ce91c596",
         "time": "19.999999999999794",
-        "trace.ball": "1aab2dd3e08badb1",
-        "trace.ball_estimates": "652bd1540229d41f",
-        "trace.pose_estimates": "13b36e7318ee7b79",
-        "trace.pose_std": "b5a486692e666059",
-        "trace.poses": "2a8ae10d246bce94",
-        "trace.qpos": "3a39baac339cf2e3",
+        "trace.ball": "7de825b55face772",
+        "trace.ball_estimates": "2e00e86fad593a5b",
+        "trace.pose_estimates": "f502b565bcac1d4e",
+        "trace.pose_std": "871b1d0f31d85824",
+        "trace.poses": "782b6b983458f64f",
+        "trace.qpos": "7066a8e15ba10458",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "6f5c305bec2f00ab",
+        "trace.roles": "0c62edf2b2518265",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "28786323c44c4737",
-        "events": "d72e300ac2e16933",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 4, \"blue/3\": 5, \"blue/4\": 3}",
-        "summary": "d3aafef5ce7333fd"
+        "trace.targets": "1c2e6efd2ba9652f",
+        "events": "314cf1a92adb2d4f",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 4, \"blue/3\": 3, \"blue/4\": 5}",
+        "summary": "780af0cfb1015f68"
     },
     'boxes-camera-physics-thread': {
-        "qpos": "03cbe0e5ea562301",
+        "qpos": "7d5830318a080948",
         "time": "19.999999999999794",
-        "trace.ball": "b4b306711afbe77c",
-        "trace.ball_estimates": "ce30ee7e7cc0498e",
-        "trace.pose_estimates": "a48bc7dc163c3fe7",
-        "trace.pose_std": "485be23cac624ff8",
-        "trace.poses": "b3698d5b3602392e",
-        "trace.qpos": "24efdb022d2c5115",
+        "trace.ball": "c2b1d0aadacb9650",
+        "trace.ball_estimates": "6fd127284cc5b6a6",
+        "trace.pose_estimates": "0859f7a318e69ff4",
+        "trace.pose_std": "4d884099b48ab2ea",
+        "trace.poses": "b7a7795d60a6d7f5",
+        "trace.qpos": "e7b5b9bc5dd677b4",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "3e833ad9c98d18dd",
+        "trace.roles": "49d3981fef81843b",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "cca4c9c61472a737",
-        "events": "e084d1a1311732c8",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 4, \"blue/4\": 3}",
-        "summary": "309555069957f4ef"
+        "trace.targets": "95d39ef1a86a8aac",
+        "events": "e7f4d9bd72e6b8bd",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 4, \"blue/3\": 5, \"blue/4\": 3}",
+        "summary": "463a8a717cdddf96"
     },
     'every-verb': {
         "qpos": "b2fba54d771d48e0",
@@ -279,8 +290,8 @@ EXPECTED: dict[str, dict[str, str]] = {
         "trace.targets": "eeba1597a3c8ac51",
         "events": "87f99dcae72f9c6d",
         "role_switches": "{\"blue/1\": 0, \"blue/2\": 3, \"blue/3\": 5, \"blue/4\": 1}",
-        "summary": "1357a10f929212f0"
-    },
+        "summary": "7685ff1161e31c6f"
+    }
 }
 
 
