@@ -64,3 +64,18 @@ def test_scans_alternate_their_direction_and_keep_their_interval():
 def test_scan_settings_are_validated(kwargs):
     with pytest.raises(ValueError, match="scan"):
         LandmarkGlance(LOOKS, **kwargs)
+
+
+def test_a_lost_robot_with_the_ball_at_its_feet_does_not_scan():
+    """A ball nearer than `scan_ball_clear` keeps a lost robot from scanning (it may still aim a
+    glance); the same robot with the ball farther away scans."""
+    pose = (0.0, 0.0, 0.9)
+    near = LandmarkGlance(LOOKS)
+    for k in range(int(round(3.0 / STEP))):
+        near.target(k * STEP, pose, 0.6, 0.6, 0.1, ball_range=0.3)
+    assert near.scans == 0 and near.glances >= 1
+    far = LandmarkGlance(LOOKS)
+    far.target(0.0, pose, 0.6, 0.6, 0.1, ball_range=near.scan_ball_clear + 0.2)
+    assert far.scans == 1
+    with pytest.raises(ValueError, match="scan_ball_clear"):
+        LandmarkGlance(LOOKS, scan_ball_clear=-0.1)

@@ -66,9 +66,15 @@ def _inputs(obs) -> dict:
     for f in dataclasses.fields(obs):
         value = getattr(obs, f.name)
         if f.name == "frame" and value is not None:
-            value = {g.name: getattr(value, g.name) for g in dataclasses.fields(value) if g.name != "image"}
+            value = {g.name: getattr(value, g.name) for g in dataclasses.fields(value) if g.name != "pixels"}
         out[f.name] = value
     return out
+
+
+def _first_states_image(ob, oa) -> None:
+    """Hand `ob` the image of `oa`'s frame, as taken (its pixels in its space): the state change
+    behind `ob` is not rendered."""
+    ob.frame = dataclasses.replace(ob.frame, pixels=oa.frame.pixels, space=oa.frame.space)
 
 
 def _assert_same_inputs(a, b) -> None:
@@ -219,7 +225,7 @@ def test_camera_mode_brain_inputs_do_not_depend_on_the_true_ball_or_teammates(ca
                     _assert_same_inputs(oa, ob)
                     if oa.frame is not None:
                         frames += 1
-                        ob.frame.image = oa.frame.image  # Not re-rendered: the image of the first state.
+                        _first_states_image(ob, oa)
                     _assert_same_actions(_act(brains[0][i], oa), _act(brains[1][i], ob))
             assert frames >= 2 * len(watched[what]), what
         finally:
@@ -264,7 +270,7 @@ def test_camera_localisation_brain_inputs_do_not_depend_on_the_true_pose(localis
             _assert_same_inputs(oa, ob)
             if oa.frame is not None:
                 frames += 1
-                ob.frame.image = oa.frame.image  # Not re-rendered: the image of the first state.
+                _first_states_image(ob, oa)
             _assert_same_actions(_act(brains[0], oa), _act(brains[1], ob))
             assert oa.pose == ob.pose  # The brains' own estimates, written back, agree too.
         assert frames >= 2
