@@ -48,7 +48,7 @@ the split of `coordination/world_model.py` left their parents' hashes unchanged.
 They were re-recorded a fifth time, once, after session 7's changes had all
 landed together. Two change play on purpose, in camera perception only: a lost
 robot scans the whole pan for landmarks instead of glancing from a wrong
-estimate (issue 14), and the ERS-7 camera model hands the detectors its native
+estimate, unless its ball is within 0.5 m (issue 14), and the ERS-7 camera model hands the detectors its native
 YUV, with the ers7 colour tables rebuilt by `switchsim calibrate` on it (issue
 15). The `global`, `global-physics-thread`, `4v4-league` and `every-verb` cases
 changed in their `summary` hash only: ball touches are now counted at every
@@ -185,22 +185,22 @@ EXPECTED: dict[str, dict[str, str]] = {
         "summary": "f4f87530771c7785"
     },
     'camera': {
-        "qpos": "9d8715adf7b35d8b",
+        "qpos": "3ecb481070e7ebe6",
         "time": "19.999999999999794",
-        "trace.ball": "c19ff71022927fc9",
-        "trace.ball_estimates": "5995df8b66457a61",
-        "trace.pose_estimates": "b8fbc3587b65078f",
-        "trace.pose_std": "e997679daf07548b",
-        "trace.poses": "9b8efd20ea45ee7d",
-        "trace.qpos": "1920728fcc58b734",
+        "trace.ball": "bcd150ff04f23286",
+        "trace.ball_estimates": "ff2f1445bb683cbf",
+        "trace.pose_estimates": "96a3fd9c3b6590b9",
+        "trace.pose_std": "4f92e0cf6c4a3a31",
+        "trace.poses": "e7a6878dc319d888",
+        "trace.qpos": "125f472aece1e541",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "5bdafdcc37fd2e74",
+        "trace.roles": "20a5420dc989f336",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "7001551e068ae99f",
-        "events": "1b2ede792dce0bdf",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 3, \"blue/4\": 3}",
-        "summary": "da870c6ca0d34b72"
+        "trace.targets": "9bd8a26db13cc415",
+        "events": "56d31586e78f3fec",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 1, \"blue/4\": 2}",
+        "summary": "fabf4ce61f2a006a"
     },
     'global-physics-thread': {
         "qpos": "a4d0273d8b26f6aa",
@@ -239,40 +239,40 @@ EXPECTED: dict[str, dict[str, str]] = {
         "summary": "c7c8d0d9abf7049e"
     },
     'boxes-camera': {
-        "qpos": "d140f934ce91c596",
+        "qpos": "2b901a4d1060c906",
         "time": "19.999999999999794",
-        "trace.ball": "7de825b55face772",
-        "trace.ball_estimates": "2e00e86fad593a5b",
-        "trace.pose_estimates": "f502b565bcac1d4e",
-        "trace.pose_std": "871b1d0f31d85824",
-        "trace.poses": "782b6b983458f64f",
-        "trace.qpos": "7066a8e15ba10458",
+        "trace.ball": "b5a95449b92bffc5",
+        "trace.ball_estimates": "454914a9d6d64bef",
+        "trace.pose_estimates": "0603a9a2718779d4",
+        "trace.pose_std": "c6a11364e5814f63",
+        "trace.poses": "75c28eacd1c81d99",
+        "trace.qpos": "842f3155e4162eb3",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "0c62edf2b2518265",
+        "trace.roles": "548e5ca8484d86f0",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "1c2e6efd2ba9652f",
-        "events": "314cf1a92adb2d4f",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 4, \"blue/3\": 3, \"blue/4\": 5}",
-        "summary": "780af0cfb1015f68"
+        "trace.targets": "e663b540d97525e8",
+        "events": "bfe8f9f4aa9172ac",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 2, \"blue/3\": 3, \"blue/4\": 3}",
+        "summary": "53dd74e5f5b58bda"
     },
     'boxes-camera-physics-thread': {
-        "qpos": "7d5830318a080948",
+        "qpos": "9b52f1309f435e99",
         "time": "19.999999999999794",
-        "trace.ball": "c2b1d0aadacb9650",
-        "trace.ball_estimates": "6fd127284cc5b6a6",
-        "trace.pose_estimates": "0859f7a318e69ff4",
-        "trace.pose_std": "4d884099b48ab2ea",
-        "trace.poses": "b7a7795d60a6d7f5",
-        "trace.qpos": "e7b5b9bc5dd677b4",
+        "trace.ball": "8ac07f7648cd66e8",
+        "trace.ball_estimates": "189da710bf89d563",
+        "trace.pose_estimates": "a3bacd6232025e46",
+        "trace.pose_std": "5be5778dc2758283",
+        "trace.poses": "df9f7051c6c473ea",
+        "trace.qpos": "2c70e889f267d990",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "49d3981fef81843b",
+        "trace.roles": "ec933afd39cad661",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "95d39ef1a86a8aac",
-        "events": "e7f4d9bd72e6b8bd",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 4, \"blue/3\": 5, \"blue/4\": 3}",
-        "summary": "463a8a717cdddf96"
+        "trace.targets": "09218a1a4670913c",
+        "events": "5634250a8e994995",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 6, \"blue/3\": 5, \"blue/4\": 7}",
+        "summary": "d0672b8323112df2"
     },
     'every-verb': {
         "qpos": "b2fba54d771d48e0",
