@@ -289,8 +289,7 @@ class Brain:
             self.head_scan.reset()
             self._search_s = 0.0
             self.head_tracker.set_trunk(obs.trunk_height, obs.trunk_roll, obs.trunk_pitch)
-            near = math.hypot(ball[0] - obs.pose[0], ball[1] - obs.pose[1])
-            landmark = self.localiser.glance(obs.t, obs.pose, near) if self.localiser is not None else None
+            landmark = self.localiser.glance(obs.t, obs.pose) if self.localiser is not None else None
             if landmark is not None:
                 return self.head_tracker.step(obs.pose, landmark)
             return self.head_tracker.step(obs.pose, (ball[0], ball[1], BALL_RADIUS))

@@ -136,16 +136,20 @@ class LandmarkGlance:
         tracker's 4 rad/s).
       scan_interval_s: least seconds from the start of one scan to the start of the next glance.
       scan_range, scan_z: the scan looks at a point this far (m) and this high (m, a beacon's middle).
-      scan_ball_clear: metres; a robot whose believed ball is nearer than this does not scan (it
-        may still glance): the ball is what it plays now, and a 1.2-s scan every 3 s hid a placed
-        ball from held robots (whose odometry drifts, so they are lost) for 40 % of the time.
+      scan: whether a lost robot scans at all (off by default: a lost robot aims glances as an
+        unsure one does). Measured, docs/localisation.md "Third round": in open play the scan took
+        seed 1's p90 position error from 2.74 to 0.275 m, but held robots (lost because their
+        odometry drifts while their legs walk) scanned 1.2 s in every 3, and with seed 0 one ball
+        placement in three never reached the nearest robot (0.74 s mean, 1.6 s worst without it).
+        A rule that a robot with its ball within 0.5 m does not scan was worse on both: handover
+        2.5 s mean, 5.2 s worst; seed 1's p90 0.84 m.
     """
 
     def __init__(self, landmarks, std_xy: float = 0.15, std_theta: float = 0.15, glance_s: float = 0.8,
                  interval_s: float = 2.0, max_pan: float = math.radians(85.0), sweep: float = 0.35,
                  lost_evidence: float = 0.2, scan_std_xy: float = 0.4, scan_std_theta: float = 0.35,
                  scan_evidence: float = 0.17, scan_s: float = 1.2, scan_interval_s: float = 3.0,
-                 scan_range: float = 2.0, scan_z: float = 0.3, scan_ball_clear: float = 0.5):
+                 scan_range: float = 2.0, scan_z: float = 0.3, scan: bool = False):
         if not (glance_s > 0 and interval_s >= glance_s):
             raise ValueError(f"need 0 < glance_s <= interval_s, got {glance_s!r}, {interval_s!r}")
         if not (scan_s > 0 and scan_interval_s >= scan_s):
@@ -154,9 +158,7 @@ class LandmarkGlance:
             raise ValueError(f"scan_range must be positive, got {scan_range!r}")
         self.scan_std_xy, self.scan_std_theta, self.scan_evidence = scan_std_xy, scan_std_theta, scan_evidence
         self.scan_s, self.scan_interval_s, self.scan_range, self.scan_z = scan_s, scan_interval_s, scan_range, scan_z
-        if not (scan_ball_clear >= 0):
-            raise ValueError(f"scan_ball_clear must be >= 0 metres, got {scan_ball_clear!r}")
-        self.scan_ball_clear = scan_ball_clear
+        self.scan = bool(scan)
         self._scan_dir = 1.0  # The next scan's direction (+1: right to left); alternates.
         self._scanning = False
         self.scans = 0  # Glances that were scans, in all.
@@ -173,17 +175,15 @@ class LandmarkGlance:
         self._until, self._next, self._target, self._scanning = -math.inf, -math.inf, None, False
 
     def target(self, t: float, pose, std_xy: float, std_theta: float,
-               evidence: float = 1.0, ball_range: float | None = None) -> tuple[float, float, float] | None:
-        """The landmark to look at now, or None (look at the ball). `ball_range`: metres from the
-        robot to the ball it believes in (both in its own estimate's frame), None without a ball."""
+               evidence: float = 1.0) -> tuple[float, float, float] | None:
+        """The landmark to look at now, or None (look at the ball)."""
         if t < self._until:
             return self._swept(t, pose)
         sure = std_xy <= self.std_xy and std_theta <= self.std_theta and evidence >= self.lost_evidence
         if t < self._next or sure:
             return None
-        ball_near = ball_range is not None and ball_range < self.scan_ball_clear
-        if not ball_near and (std_xy > self.scan_std_xy or std_theta > self.scan_std_theta
-                              or evidence < self.scan_evidence):
+        if self.scan and (std_xy > self.scan_std_xy or std_theta > self.scan_std_theta
+                          or evidence < self.scan_evidence):
             self._scanning, self._target = True, None
             self._start, self._until, self._next = t, t + self.scan_s, t + self.scan_interval_s
             self._scan_dir = -self._scan_dir

@@ -131,13 +131,11 @@ class SelfLocaliser:
         """After the brain decided: whether the coming period walks (else it yields no odometry)."""
         self._walked = walking
 
-    def glance(self, t: float, pose, ball_range: float | None = None) -> tuple[float, float, float] | None:
-        """A landmark to look at now instead of the ball (active vision), or None. `ball_range`:
-        metres to the believed ball, None without one (`controllers.head.LandmarkGlance.target`)."""
+    def glance(self, t: float, pose) -> tuple[float, float, float] | None:
+        """A landmark to look at now instead of the ball (active vision), or None."""
         if self.glancer is None:
             return None
-        return self.glancer.target(t, pose, self.estimate.std_xy, self.estimate.std_theta, self.mcl.evidence,
-                                   ball_range)
+        return self.glancer.target(t, pose, self.estimate.std_xy, self.estimate.std_theta, self.mcl.evidence)
 
 
 def _undo(pose, delta) -> tuple[float, float, float]:

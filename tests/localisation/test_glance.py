@@ -40,7 +40,7 @@ def test_an_unsure_robot_glances_about_the_landmark_nearest_its_heading():
 @pytest.mark.parametrize("std_xy, std_theta, evidence", [(0.6, 0.05, 0.5), (0.05, 0.6, 0.5), (0.05, 0.05, 0.1)])
 def test_a_lost_robot_scans_the_pans_whole_reach_whatever_it_believes(std_xy, std_theta, evidence):
     for heading in (0.0, 2.0, -2.5):
-        glance = LandmarkGlance(LOOKS)
+        glance = LandmarkGlance(LOOKS, scan=True)
         pose = (2.6, -0.35, heading)
         pans = _pans(glance, pose, 0.0, glance.scan_s, std_xy, std_theta, evidence)
         assert glance.scans == 1 and all(p is not None for p in pans)
@@ -50,7 +50,7 @@ def test_a_lost_robot_scans_the_pans_whole_reach_whatever_it_believes(std_xy, st
 
 
 def test_scans_alternate_their_direction_and_keep_their_interval():
-    glance = LandmarkGlance(LOOKS)
+    glance = LandmarkGlance(LOOKS, scan=True)
     pose = (0.0, 0.0, 0.0)
     first = _pans(glance, pose, 0.0, glance.scan_interval_s, 0.6, 0.6, 0.1)
     n = int(round(glance.scan_s / STEP))
@@ -66,16 +66,11 @@ def test_scan_settings_are_validated(kwargs):
         LandmarkGlance(LOOKS, **kwargs)
 
 
-def test_a_lost_robot_with_the_ball_at_its_feet_does_not_scan():
-    """A ball nearer than `scan_ball_clear` keeps a lost robot from scanning (it may still aim a
-    glance); the same robot with the ball farther away scans."""
+def test_by_default_a_lost_robot_aims_glances_and_never_scans():
+    """The scan is off by default (it hid placed balls from held robots; `LandmarkGlance.scan`)."""
+    glance = LandmarkGlance(LOOKS)
     pose = (0.0, 0.0, 0.9)
-    near = LandmarkGlance(LOOKS)
-    for k in range(int(round(3.0 / STEP))):
-        near.target(k * STEP, pose, 0.6, 0.6, 0.1, ball_range=0.3)
-    assert near.scans == 0 and near.glances >= 1
-    far = LandmarkGlance(LOOKS)
-    far.target(0.0, pose, 0.6, 0.6, 0.1, ball_range=near.scan_ball_clear + 0.2)
-    assert far.scans == 1
-    with pytest.raises(ValueError, match="scan_ball_clear"):
-        LandmarkGlance(LOOKS, scan_ball_clear=-0.1)
+    pans = _pans(glance, pose, 0.0, 6.0, 0.6, 0.6, 0.1)
+    assert glance.scans == 0 and glance.glances >= 2
+    bearing = math.atan2(1.95, 1.35) - pose[2]
+    assert all(p is None or abs(p - bearing) <= glance.sweep + 1e-9 for p in pans)

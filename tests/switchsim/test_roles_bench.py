@@ -73,8 +73,8 @@ def test_held_handover_goes_to_the_nearest_robot_camera_ideal_images():
 @pytest.mark.slow
 def test_held_handover_goes_to_the_nearest_robot_camera_ers7():
     """The default ERS-7 camera and body sensors: every placement still goes to the nearest robot.
-    (Its delay, 2.5 s mean and 5.2 s worst with seed 0 since the lost robot's landmark scan, misses
-    the 1 s target: issue 13 stays open. Without the scan it was 0.74 s and 1.6 s.)"""
+    (Its delay, 0.74 s mean and 1.6 s worst with seed 0, misses the 1 s target at one placement in
+    three: issue 13 stays open. With the lost robot's scan on, one placement never reached it.)"""
     figures, _, _ = _held_match("camera", (2, 3, 4, 2), 6.0)
     assert figures["placements"] == 3
     assert math.isfinite(figures["handover_max_s"]), figures

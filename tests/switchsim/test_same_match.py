@@ -46,12 +46,13 @@ read, the walk's and head tracker's arithmetic, the shared YUV conversion) and
 the split of `coordination/world_model.py` left their parents' hashes unchanged.
 
 They were re-recorded a fifth time, once, after session 7's changes had all
-landed together. Two change play on purpose, in camera perception only: a lost
-robot scans the whole pan for landmarks instead of glancing from a wrong
-estimate, unless its ball is within 0.5 m (issue 14), and the ERS-7 camera model hands the detectors its native
-YUV, with the ers7 colour tables rebuilt by `switchsim calibrate` on it (issue
-15). The `global`, `global-physics-thread`, `4v4-league` and `every-verb` cases
-changed in their `summary` hash only: ball touches are now counted at every
+landed together. One changes play on purpose, in camera perception only: the
+ERS-7 camera model hands the detectors its native YUV, with the ers7 colour
+tables rebuilt by `switchsim calibrate` on it (issue 15). (The lost robot's
+whole-pan scan of issue 14 was merged on and then turned off by default, so
+it is not in these hashes; docs/localisation.md says why.) The `global`,
+`global-physics-thread`, `4v4-league` and `every-verb` cases changed in
+their `summary` hash only: ball touches are now counted at every
 physics step (first touch and possession; issue 13), and the summary no longer
 carries the `referee_stand_ups` counter, which nothing fed. Their `qpos`,
 traces, events and role switches are unchanged.
@@ -185,22 +186,22 @@ EXPECTED: dict[str, dict[str, str]] = {
         "summary": "f4f87530771c7785"
     },
     'camera': {
-        "qpos": "3ecb481070e7ebe6",
+        "qpos": "21bc41fdd5e191f8",
         "time": "19.999999999999794",
-        "trace.ball": "bcd150ff04f23286",
-        "trace.ball_estimates": "ff2f1445bb683cbf",
-        "trace.pose_estimates": "96a3fd9c3b6590b9",
-        "trace.pose_std": "4f92e0cf6c4a3a31",
-        "trace.poses": "e7a6878dc319d888",
-        "trace.qpos": "125f472aece1e541",
+        "trace.ball": "344c2918028ad605",
+        "trace.ball_estimates": "9d220ee85175a9c8",
+        "trace.pose_estimates": "b72251c3a5055785",
+        "trace.pose_std": "01926cdfa7f97e34",
+        "trace.poses": "ce3349308ed0ef85",
+        "trace.qpos": "d813d536eb8d21a4",
         "trace.robots": "164bf0cb3719953c",
         "trace.roles": "20a5420dc989f336",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "9bd8a26db13cc415",
+        "trace.targets": "d43257dd83e238f6",
         "events": "56d31586e78f3fec",
         "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 1, \"blue/4\": 2}",
-        "summary": "fabf4ce61f2a006a"
+        "summary": "e3f07f03294df9cd"
     },
     'global-physics-thread': {
         "qpos": "a4d0273d8b26f6aa",
@@ -239,40 +240,40 @@ EXPECTED: dict[str, dict[str, str]] = {
         "summary": "c7c8d0d9abf7049e"
     },
     'boxes-camera': {
-        "qpos": "2b901a4d1060c906",
+        "qpos": "b1e8bd34d9c7e655",
         "time": "19.999999999999794",
-        "trace.ball": "b5a95449b92bffc5",
-        "trace.ball_estimates": "454914a9d6d64bef",
-        "trace.pose_estimates": "0603a9a2718779d4",
-        "trace.pose_std": "c6a11364e5814f63",
-        "trace.poses": "75c28eacd1c81d99",
-        "trace.qpos": "842f3155e4162eb3",
+        "trace.ball": "1f63e4efa028485b",
+        "trace.ball_estimates": "cd0f699d0664b048",
+        "trace.pose_estimates": "2554ed75465bf329",
+        "trace.pose_std": "a2c6db1707db1c75",
+        "trace.poses": "49ee4eb59972fdc5",
+        "trace.qpos": "0b9870b5c07d7456",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "548e5ca8484d86f0",
+        "trace.roles": "8f503f4c7f032209",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "e663b540d97525e8",
-        "events": "bfe8f9f4aa9172ac",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 2, \"blue/3\": 3, \"blue/4\": 3}",
-        "summary": "53dd74e5f5b58bda"
+        "trace.targets": "a1a891f31122aefa",
+        "events": "f54fc0b9dcf43cf7",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 4, \"blue/3\": 4, \"blue/4\": 4}",
+        "summary": "60b21185d81494be"
     },
     'boxes-camera-physics-thread': {
-        "qpos": "9b52f1309f435e99",
+        "qpos": "ceab39d6c4cef226",
         "time": "19.999999999999794",
-        "trace.ball": "8ac07f7648cd66e8",
-        "trace.ball_estimates": "189da710bf89d563",
-        "trace.pose_estimates": "a3bacd6232025e46",
-        "trace.pose_std": "5be5778dc2758283",
-        "trace.poses": "df9f7051c6c473ea",
-        "trace.qpos": "2c70e889f267d990",
+        "trace.ball": "cf18c88fa641a41c",
+        "trace.ball_estimates": "f72c11d34b9a0cd5",
+        "trace.pose_estimates": "e8e1250081fb017a",
+        "trace.pose_std": "772d179991cca8cd",
+        "trace.poses": "42412ddc9b242732",
+        "trace.qpos": "0b1e2d25b035c571",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "ec933afd39cad661",
+        "trace.roles": "affd5fe36d08b835",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "09218a1a4670913c",
-        "events": "5634250a8e994995",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 6, \"blue/3\": 5, \"blue/4\": 7}",
-        "summary": "d0672b8323112df2"
+        "trace.targets": "2032837a314d643f",
+        "events": "dede4f4def0905d4",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 2, \"blue/3\": 3, \"blue/4\": 3}",
+        "summary": "95d4496e318e3fff"
     },
     'every-verb': {
         "qpos": "b2fba54d771d48e0",
