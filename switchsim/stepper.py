@@ -99,6 +99,7 @@ class PeriodStepper(Hook):
         self.recorder, self.stopwatch, self.pipelined = recorder, stopwatch, pipelined
         self.worker = worker or InlineWorker()
         self.holds = Holds(data, robots)
+        self._period_start: float | None = None  # Game time at the start of the period being played.
         self.step_by_step = False  # Step tick by tick (as with a hold) even with nothing held.
         self.frames = np.zeros((motion_frames, model.nu))
         self.next_frames = np.zeros_like(self.frames)
@@ -137,6 +138,7 @@ class PeriodStepper(Hook):
         if given, runs meanwhile on this thread while the worker steps."""
         sw = self.stopwatch
         sw.start()
+        self._period_start = float(self.data.time)  # MuJoCo's reset after a bad step zeroes data.time.
         if self.holds or self.step_by_step:
             if concurrently is not None:
                 concurrently()
@@ -230,8 +232,11 @@ class PeriodStepper(Hook):
             return
         bad = [mujoco.mjtWarning(i).name for i in np.flatnonzero(warned)]
         bad = [w for w in bad if w not in ("mjWARN_CONTACTFULL", "mjWARN_CNSTRFULL")] or bad
+        start = self._period_start
+        # Near the period's start: a bad step makes MuJoCo reset the state, its clock with it.
+        when = f"near t={start:.3f} s" if start is not None else f"at t={data.time:.3f} s"
         raise SimulationError(
-            f"unstable simulation at t={data.time:.3f} s: "
+            f"unstable simulation {when}: "
             + (", ".join(bad) if bad else "non-finite state (NaN/inf in qpos)")
             + "; try a smaller physics.timestep")
 

@@ -130,6 +130,8 @@ def test_an_unstable_simulation_is_an_error_naming_the_warning(physics_thread, t
     m = match.Match(_cfg(physics_thread=physics_thread))
     m.play(0.1)
     m.data.qvel[m.world.ball_qvel] = np.nan  # MuJoCo's step reports a bad qvel.
-    with pytest.raises(match.SimulationError, match=r"unstable simulation at t=.*mjWARN_BADQVEL"):
+    with pytest.raises(match.SimulationError, match=r"unstable simulation near t=.*mjWARN_BADQVEL") as error:
         m.tick()
     m.close()
+    # The game time it names is the match's, not the clock MuJoCo reset after the bad step.
+    assert float(str(error.value).split("near t=")[1].split(" s")[0]) >= 0.09
