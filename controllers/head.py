@@ -113,9 +113,9 @@ class LandmarkGlance:
     ball and while it searches for it: the search's scan looks low, at the carpet, and in a match
     (seed 1) showed a landmark in only 7-14 % of frames to a robot that had lost itself.
 
-    A robot that is lost (position std above `scan_std_xy`, heading std above `scan_std_theta`, or
-    evidence below `scan_evidence`) does not aim at one landmark: the estimate that would pick it
-    is wrong by more than the sweep. It scans instead: the pan runs the whole reach, from one side
+    With `scan` on, a robot that is lost (position std above `scan_std_xy`, heading std above
+    `scan_std_theta`, or evidence below `scan_evidence`) does not aim at one landmark: the
+    estimate that would pick it is wrong by more than the sweep. It scans instead: the pan runs the whole reach, from one side
     to the other (alternately), level with the beacons, over `scan_s`, at most once every
     `scan_interval_s`. In a seed-1 match the tail was strikers at the opponent's goal line (x >
     2.2 m) facing the goal: the beacons behind them, the goal's posts 55-85 degrees to the side;
@@ -137,7 +137,7 @@ class LandmarkGlance:
       scan_interval_s: least seconds from the start of one scan to the start of the next glance.
       scan_range, scan_z: the scan looks at a point this far (m) and this high (m, a beacon's middle).
       scan: whether a lost robot scans at all (off by default: a lost robot aims glances as an
-        unsure one does). Measured, docs/localisation.md "Third round": in open play the scan took
+        unsure one does). Measured (docs/localisation.md, "The scan and held robots"): in open play the scan took
         seed 1's p90 position error from 2.74 to 0.275 m, but held robots (lost because their
         odometry drifts while their legs walk) scanned 1.2 s in every 3, and with seed 0 one ball
         placement in three never reached the nearest robot (0.74 s mean, 1.6 s worst without it).
