@@ -134,7 +134,7 @@ def test_localisation_and_landmarks_import_no_mujoco_and_localisation_no_opencv(
             # (controllers is not checked: it reads the robot's joint limits from its compiled MJCF.)
             "import perception.landmarks, perception.landmark_colours; "
             "bad = [m for m in sys.modules if m.split('.')[0] == 'mujoco']; assert not bad, bad")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
 
 

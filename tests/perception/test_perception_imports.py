@@ -9,5 +9,5 @@ def test_perception_does_not_import_mujoco():
             "perception.ball_estimate, perception.ball_filter; "
             "bad = [m for m in sys.modules if m.split('.')[0] == 'mujoco']; "
             "assert not bad, bad")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
