@@ -31,6 +31,7 @@ import numpy as np
 
 from controllers import leg_kinematics
 from models.ers7 import constants as ers7
+from perception.ball_estimate import EstimateConfig
 
 GRAVITY = 9.81  # m/s².
 FREE_FALL = 0.3  # Readings below this many g carry no attitude (the trunk is falling freely).
@@ -38,6 +39,28 @@ FREE_FALL = 0.3  # Readings below this many g carry no attitude (the trunk is fa
 # (a fall, a get-up): the slow filter restarts from the fast one instead of lagging for seconds. The
 # fast filter stays within ~32° of the slow one during a trot (docs/camera_model.md, "Body sensors").
 SNAP_ANGLE = math.radians(45.0)
+# Radians: how far the estimated trunk pitch is off while the robot trots, rms: 2.88° for the
+# estimator below (tau 1 s, restart), measured on 12 robot recordings of three 60-s matches
+# (`python -m switchsim.bench.attitude_sweep --seeds 0 1 2 --seconds 60`, docs/camera_model.md,
+# "Attitude estimator"). It is the trunk's real wobble at the gait's rate, which an accelerometer
+# without a gyro cannot follow, and it tilts the camera's estimated pose by as much.
+TROT_PITCH_ERROR = math.radians(2.88)
+
+
+def ball_estimate_config(body_sensors: str, pose_noise_xy: float = 0.0, pose_noise_heading: float = 0.0):
+    """The ball estimate's noise model (`perception.ball_estimate.EstimateConfig`) for a brain that reads
+    its body through `body_sensors` ("ers7" or "ideal") and is given poses with that noise.
+
+    Under "ers7" the camera's direction is uncertain by the trot's pitch error (`TROT_PITCH_ERROR`) on
+    top of the joint readings' (`EstimateConfig.angle_sigma`): the estimate then weighs a far ball's
+    ground ray (a 3° pitch error halves or doubles the range at 2 m) against its apparent size as they
+    deserve, and its covariance is what the ball filter's gate needs. With the default's 0.3° alone
+    the ground ray won at 1.5-2.5 m and the ball's range jumped between two modes with the gait
+    (docs/camera_model.md, "The ball's range under the trot")."""
+    base = EstimateConfig(localisation_sigma_xy=pose_noise_xy, localisation_sigma_theta=pose_noise_heading)
+    if body_sensors != "ers7":
+        return base
+    return dataclasses.replace(base, angle_sigma=math.hypot(base.angle_sigma, TROT_PITCH_ERROR))
 
 
 @dataclasses.dataclass(frozen=True)

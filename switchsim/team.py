@@ -12,7 +12,7 @@ import numpy as np
 from arena.dimensions import FieldDimensions, Team, world_to_team
 from controllers import brain as brain_lib, walk as walk_lib
 from controllers.observation import Observation
-from perception.ball_estimate import EstimateConfig
+from switchsim.body_sensors import ball_estimate_config
 from switchsim.hooks import Hook
 from switchsim.stopwatch import Stopwatch
 
@@ -33,8 +33,8 @@ def build_brains(config, robots, radio, dims: FieldDimensions,
             r.slot.team, r.slot.player, sum(1 for x in robots if x.slot.team == r.slot.team),
             config.coordination.replace(strategy=strategy), perception=mc.perception, dims=dims,
             control_dt=config.control_dt, motion_frames=mc.motion_frames,
-            camera_model=mc.camera_model, estimate=EstimateConfig(localisation_sigma_xy=mc.pose_noise_xy,
-                                    localisation_sigma_theta=mc.pose_noise_heading),
+            camera_model=mc.camera_model,
+            estimate=ball_estimate_config(mc.body_sensors, mc.pose_noise_xy, mc.pose_noise_heading),
             localisation=level, localisation_rng=rngs[k] if level == "camera" else None,
             active_vision=mc.active_vision))
     return brains

@@ -50,14 +50,14 @@ from arena.dimensions import BALL_RADIUS
 from controllers.head import HeadTracker
 from controllers.walk import HEAD_LOWER, HEAD_UPPER
 from models.ers7 import constants as c
-from perception.ball_estimate import camera_in_robot, estimate_ball
+from perception.ball_estimate import EstimateConfig, camera_in_robot, estimate_ball
 from perception.camera_geometry import DEFAULT_INTRINSICS, camera_frame_from_mujoco
 from perception.colour_table import cells_of_yuv, default_table, yuv_cells
 from perception.detector import BallDetector
 from render.camera_model import CameraModel
 from render.head_cameras import HeadCameras
 from switchsim import arg_types
-from switchsim.body_sensors import BodySensorParams
+from switchsim.body_sensors import TROT_PITCH_ERROR, BodySensorParams, ball_estimate_config
 from switchsim.config import CAMERA_MODELS
 
 BANDS = ((0.2, 0.5), (0.5, 1.0), (1.0, 1.5), (1.5, 2.0), (2.0, 3.0))  # Metres.
@@ -174,6 +174,10 @@ def _print_motion(motion: str, models, results) -> None:
                   f"{e[:, 1].mean():+.2f} px, radial (away from the picture's centre) mean "
                   f"{radial.mean() if radial.size else math.nan:+.2f} px; radius error mean {e[:, 3].mean():+.2f} px; "
                   f"a trunk pitch read 1° off moves the estimate by {np.median(r['per_degree']):.1%} (median)")
+        print(f"[{motion} {name}] trunk pitch read ±{math.degrees(TROT_PITCH_ERROR):.2f}° off (the trot's rms "
+              f"error), median distance error within 1.5 m / 1.5-3 m: "
+              + "; ".join(f"{key} noise model {_pct(np.array(near), 50, True)} / {_pct(np.array(far), 50, True)}"
+                          for key, (near, far) in r["trot"].items()))
         blur = np.array(r["blur_px"])
         blurred = f"; smear p50 {np.median(blur):.2f} px, max {blur.max():.2f} px" if blur.size and blur.max() > 0 else ""
         print(f"[{motion} {name}] detector: {r['detect_s'] / r['frames'] * 1e3:.3f} ms a frame; render: "
@@ -288,6 +292,10 @@ def _measure(camera_model: str, motion: str, args, world, index, cameras, cam_na
     centre_err = []  # (du, dv, radial, radius error) px of each detection within 1.5 m against the true projection.
     signed = []  # Signed distance errors (estimate - truth) / truth within 1.5 m.
     per_degree = []  # Change of the estimate within 1.5 m when the trunk pitch reads 1° off, fraction of truth.
+    # |Distance error| with the trunk pitch read ±TROT_PITCH_ERROR off (the trot's rms error), under the
+    # default noise model and under an ERS-7 brain's (`ball_estimate_config`): (near: within 1.5 m, far: 1.5-3 m).
+    trot = {"default": ([], []), "ers7 brain": ([], [])}
+    trot_configs = {"default": EstimateConfig(), "ers7 brain": ball_estimate_config("ers7")}
     false_pos = empty = 0
     render_s = detect_s = model_s = 0.0
     frames = 0
@@ -365,10 +373,16 @@ def _measure(camera_model: str, motion: str, args, world, index, cameras, cam_na
                 per_degree.append(abs(tilted.distance - est.distance) / true_d)
             centre_err.append(_centre_error(det, data.cam_xpos[index.camera_id],
                                             data.cam_xmat[index.camera_id].reshape(3, 3), ball))
+        for name, config in trot_configs.items():
+            for sign in (-1.0, 1.0):
+                off = estimate_ball(det, camera_in_robot(*head, float(data.xpos[index.trunk_body_id, 2]), roll,
+                                                         pitch + sign * TROT_PITCH_ERROR), pose, config=config)
+                if off is not None:
+                    trot[name][0 if true_d < 1.5 else 1].append(abs(off.distance - true_d) / true_d)
         row["bear"].append(abs(math.degrees(est.bearing - math.atan2(ball[1] - y0, ball[0] - x0))))
     return dict(rows=rows, false_pos=false_pos, empty=empty, frames=frames, render_s=render_s,
                 detect_s=detect_s, model_s=model_s, blur_px=blur_px, spins=spins, centre_err=centre_err, signed=signed,
-                per_degree=per_degree)
+                per_degree=per_degree, trot=trot)
 
 
 def _centre_error(det, cam_pos, cam_mat, ball) -> tuple[float, float, float, float]:

@@ -145,3 +145,37 @@ def test_reading_the_team_at_once_gives_each_robot_s_readings_bit_for_bit():
             np.testing.assert_array_equal(together[i].trunk_quat, one.trunk_quat)
             assert (together[i].trunk_roll, together[i].trunk_pitch, together[i].trunk_height) == \
                 (one.trunk_roll, one.trunk_pitch, one.trunk_height)
+
+
+def test_the_ball_estimate_of_an_ers7_brain_allows_for_the_trot_pitch_error():
+    """Under "ers7" the ball estimate expects the camera's direction to be off by the trot's pitch
+    error (`TROT_PITCH_ERROR`), so a far ball's range follows its size, not a ground ray the wobble
+    tilts; under "ideal" the noise model is the default one."""
+    from perception.ball_estimate import EstimateConfig, camera_in_robot, estimate_ball
+    from perception.camera_geometry import DEFAULT_INTRINSICS as K
+    from perception.detector import Detection
+    from switchsim.body_sensors import TROT_PITCH_ERROR, ball_estimate_config
+
+    ideal, ers7 = ball_estimate_config("ideal", 0.02, 0.03), ball_estimate_config("ers7", 0.02, 0.03)
+    assert ideal == EstimateConfig(localisation_sigma_xy=0.02, localisation_sigma_theta=0.03)
+    assert ers7.angle_sigma == pytest.approx(math.hypot(EstimateConfig().angle_sigma, TROT_PITCH_ERROR))
+    assert (ers7.localisation_sigma_xy, ers7.localisation_sigma_theta) == (0.02, 0.03)
+
+    height = 0.14
+    truth_camera = camera_in_robot(-0.15, 0.0, 0.0, height)
+    worst = {}
+    for name, config in (("ideal", ideal), ("ers7", ers7)):
+        errors = []
+        for distance in (1.5, 2.0, 2.5):
+            ball = np.array([distance, 0.0, config.ball_radius])
+            centre = truth_camera.rotation.T @ (ball - truth_camera.position)
+            u, v = K.project(centre)
+            r = K.focal_px * config.ball_radius / np.linalg.norm(centre) * config.apparent_radius_ratio
+            detection = Detection(u, v, r, int(math.pi * r * r), 1.0, False)
+            for pitch_error in (-math.radians(3.0), math.radians(3.0)):  # About the trot's rms error.
+                read = camera_in_robot(-0.15, 0.0, 0.0, height, 0.0, pitch_error)
+                est = estimate_ball(detection, read, config=config)
+                errors.append(abs(est.distance / distance - 1.0))
+        worst[name] = max(errors)
+    assert worst["ers7"] < 0.1  # The size's own error at 2.5 m is a few per cent.
+    assert worst["ideal"] > 0.3  # The default trusts the tilted ground ray.

@@ -18,6 +18,8 @@ def test_moving_trials_blur_the_same_placements_and_print_every_verdict(capsys):
         for model in ("ideal", "ers7"):
             assert f"[{motion} {model}] detection within 2 m" in out
     assert out.count("(target >= 90%: ") == 4 and out.count("(target <= 10%: ") == 4
+    # The trot's pitch error, under the default noise model and an ERS-7 brain's, per motion and model.
+    assert out.count("trunk pitch read ±2.88° off") == 4 and out.count("ers7 brain noise model") == 4
     moving = [line for line in out.splitlines() if line.startswith("[moving ers7] detector")]
     still = [line for line in out.splitlines() if line.startswith("[still ers7] detector")]
     assert "smear p50" in moving[0] and "smear" not in still[0]  # Only the moving trials blur.
