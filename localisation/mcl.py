@@ -128,17 +128,22 @@ class MonteCarloLocaliser:
         n = c.particles
         dx, dy, dth = delta
         dist = math.hypot(dx, dy)
-        noise = self.rng.normal(0.0, 1.0, (n, 3))
         sxy = c.trans_noise * dist + c.drift_xy
         moving = dist > 0.0 or dth != 0.0
         sth = c.rot_noise * abs(dth) + c.drift_theta + (c.walk_theta if moving else 0.0)
-        mx = dx + noise[:, 0] * sxy
-        my = dy + noise[:, 1] * sxy
-        th = self.particles[:, 2]
+        # Each particle's own motion (dx, dy plus noise; the heading's noise), in as few numpy calls
+        # as the arithmetic allows: with 150 particles the calls, not the numbers, are the cost.
+        m = self.rng.normal(0.0, 1.0, (n, 3))
+        m *= (sxy, sxy, sth)
+        m[:, :2] += (dx, dy)
+        p = self.particles
+        th = p[:, 2].copy()
         cos, sin = np.cos(th), np.sin(th)
-        self.particles[:, 0] += cos * mx - sin * my
-        self.particles[:, 1] += sin * mx + cos * my
-        self.particles[:, 2] = _wrap(th + dth + noise[:, 2] * sth)
+        p[:, 0] += cos * m[:, 0] - sin * m[:, 1]
+        p[:, 1] += sin * m[:, 0] + cos * m[:, 1]
+        th += dth
+        th += m[:, 2]
+        p[:, 2] = _wrap(th)
 
     # --- sensing --------------------------------------------------------------------------------
 
