@@ -61,6 +61,13 @@ GAZE_REFUTED_S = 3.0
 # and while the picture is still blurred by the head's turn (the held robots' trace:
 # docs/coordination.md, "Diagnosis"). Near (0.1-0.55 m in view) then far (0.35 m to the horizon).
 GLANCES = ((0.35, -45.0), (0.3, -10.0))
+# Radians: a search look's clock starts when the neck's tilt and pan readings are this near the look's
+# angles (`[coordination] glance_on_arrival`): the ball's picture is sharp once the head has stopped.
+# The pan's travel from its limit to straight ahead (1.5 rad) took longer than the 0.35-s near look
+# (the held robots' trace, docs/coordination.md, "Fifth round"); 0.1 rad is a sixth of the picture's width.
+GLANCE_ARRIVED = 0.1
+PAN_REACH = float(walk_lib.HEAD_UPPER[1])  # Radians: the head pan's limit either side (symmetric).
+GLANCE_WAIT_S = 0.6  # Seconds a search's looks wait in all, at most, for the head to arrive (a blocked head).
 
 
 class Brain:
@@ -85,6 +92,8 @@ class Brain:
         "truth" (the observation's pose is used as given).
       localisation_rng: the particle filter's own random generator (camera localisation).
       active_vision: under camera localisation, glance at landmarks when the pose is uncertain.
+      trunk_motion_test: under camera localisation, leave the walk's odometry out while the trunk
+        does not move (`controllers.trunk_motion`).
 
     Attributes:
       world_model: its model of its team (`coordination.world_model.WorldModel`): teammates'
@@ -96,7 +105,8 @@ class Brain:
                  estimate: EstimateConfig | None = None, motion_frames: int = 1,
                  skill_registry: Mapping[Role, role_skills_lib.RoleSkillFactory] | None = None,
                  camera_model: str = "ers7", localisation: str = "noisy",
-                 localisation_rng: np.random.Generator | None = None, active_vision: bool = True):
+                 localisation_rng: np.random.Generator | None = None, active_vision: bool = True,
+                 trunk_motion_test: bool = True):
         if not (isinstance(motion_frames, int) and motion_frames >= 1):
             raise ValueError(f"motion_frames={motion_frames!r} must be a positive integer")
         self.team, self.player = team, player
@@ -119,6 +129,9 @@ class Brain:
         self.head_tracker = CentringHeadTracker(control_dt=think_dt, centre=coordination.centring_tracker)
         self._glances = GLANCES if coordination.search_glances else ()
         self._gaze_give_up = coordination.gaze_give_up
+        self._glance_on_arrival = coordination.glance_on_arrival
+        self._gaze_in_reach = coordination.gaze_in_reach
+        self._glance_wait_s = 0.0  # Seconds the current search look has waited for the head to arrive.
         # The search starts near and straight ahead: a ball lost from view in front of the robot
         # (or put down there) is found at once instead of after a far sweep.
         self.head_scan = head_lib.HeadScan(control_dt=think_dt, start=SCAN_START)
@@ -138,7 +151,8 @@ class Brain:
         self._stand = np.tile(self._ctrl, (motion_frames, 1))
         self._stand.setflags(write=False)
         self._belief = None
-        self.localiser = (SelfLocaliser(team, dims, camera_model, localisation_rng, think_dt, active_vision)
+        self.localiser = (SelfLocaliser(team, dims, camera_model, localisation_rng, think_dt, active_vision,
+                                        trunk_motion_test=trunk_motion_test)
                           if localisation == "camera" else None)
         # The team ball the head looks at while the robot's own ball is lost, the frames it should have
         # been seen there and was not, and (time, spot) of the last such spot given up.
@@ -226,7 +240,7 @@ class Brain:
             return Action(ctrl=self._kick_frames(), message=message, role=self.role, target=target, ball=ball)
         head = getattr(skill, "head", None)
         if head is None:
-            head = self._head(obs, ball if ball is not None else self._gaze_at(t, team_ball))
+            head = self._head(obs, ball if ball is not None else self._gaze_at(t, team_ball, obs.pose))
         plan = self.walk.plan_frames(command, self.motion_frames, head=head, roll=obs.trunk_roll,
                                      pitch=obs.trunk_pitch, yaw_rate=obs.yaw_rate)
         return Action(ctrl=None, message=message, role=self.role, target=target, ball=ball, motion=plan)
@@ -267,11 +281,13 @@ class Brain:
         self._ctrl = frames[-1]
         return np.array(frames)
 
-    def _gaze_at(self, t: float, team_ball) -> tuple[float, float] | None:
+    def _gaze_at(self, t: float, team_ball, pose=None) -> tuple[float, float] | None:
         """The team ball for the head to look at, or None to scan: not a spot this robot looked at
         within `GAZE_REFUTED_S` and did not find the ball (its teammates' estimate is wrong there;
         staring at it, the robot would never find a ball lying elsewhere, maybe at its feet)."""
         gaze = None if team_ball is None else (float(team_ball[0]), float(team_ball[1]))
+        if gaze is not None and pose is not None and self._gaze_in_reach and not _in_reach(pose, gaze):
+            gaze = None  # Behind the robot: the head cannot look there; it searches what it can see.
         refuted = self._gaze_refuted
         if gaze is not None and refuted is not None and t - refuted[0] < GAZE_REFUTED_S and \
                 math.hypot(gaze[0] - refuted[1][0], gaze[1] - refuted[1][1]) <= self.world_model.config.fusion_gate:
@@ -288,6 +304,7 @@ class Brain:
         if ball is not None:
             self.head_scan.reset()
             self._search_s = 0.0
+            self._glance_wait_s = 0.0
             self.head_tracker.set_trunk(obs.trunk_height, obs.trunk_roll, obs.trunk_pitch)
             landmark = self.localiser.glance(obs.t, obs.pose) if self.localiser is not None else None
             if landmark is not None:
@@ -299,14 +316,25 @@ class Brain:
             self.head_tracker.set_trunk(obs.trunk_height, obs.trunk_roll, obs.trunk_pitch)
             return self.head_tracker.step(obs.pose, landmark)
         elapsed = self._search_s
-        self._search_s += self._think_dt
         for seconds, tilt in self._glances:
             if elapsed < seconds:
                 angles = head_lib.clip_head((math.radians(tilt), 0.0, 0.0))
                 self.head_tracker.angles = angles.copy()
+                if self._glance_on_arrival and self._glance_wait_s < GLANCE_WAIT_S \
+                        and not self._head_at(obs, angles):
+                    self._glance_wait_s += self._think_dt  # Still travelling: the look's clock waits.
+                else:
+                    self._search_s += self._think_dt
                 return angles
             elapsed -= seconds
+        self._search_s += self._think_dt
         return self.head_scan.step()
+
+    @staticmethod
+    def _head_at(obs: Observation, angles) -> bool:
+        """Whether the neck's tilt and pan encoders read within `GLANCE_ARRIVED` of `angles`."""
+        return (abs(float(obs.joints[12]) - float(angles[0])) <= GLANCE_ARRIVED
+                and abs(float(obs.joints[13]) - float(angles[1])) <= GLANCE_ARRIVED)
 
     # --- perception --------------------------------------------------------------------------
 
@@ -398,3 +426,9 @@ class Brain:
             return role_skills_lib.idle()
         return self.role_skills[self.role].act(
             role_skills_lib.RoleInput(pose=obs.pose, ball=ball, t=obs.t, world_model=self.world_model))
+
+
+def _in_reach(pose, point) -> bool:
+    """Whether the head's pan can turn the camera to `point` from `pose` (its bearing within the pan's limit)."""
+    bearing = math.atan2(point[1] - pose[1], point[0] - pose[0]) - pose[2]
+    return abs(math.atan2(math.sin(bearing), math.cos(bearing))) <= PAN_REACH

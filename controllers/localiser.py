@@ -5,8 +5,10 @@ Pure Python + numpy (no MuJoCo). Each brain period, before the brain perceives:
 1. a placement the robot was told of (`Observation.placed`: the referee's,
    at the pose the rules name) resets the particle filter around it;
 2. otherwise the walk's command over the last period (`localisation.odometry`)
-   moves it — nothing while the robot was down, penalised or standing; after
-   a fall the cloud is spread (the robot does not know how it landed);
+   moves it — nothing while the robot was down, penalised or standing, or
+   while its accelerometer says the trunk did not move with the walk (held:
+   `controllers.trunk_motion`); after a fall the cloud is spread (the robot
+   does not know how it landed);
 3. a new camera frame's landmarks (`perception.landmarks`, through the head's
    pose at capture from the joint readings) weigh it, at the capture time;
 4. the estimate (weighted mean) becomes `obs.pose`, and the frame's pose the
@@ -26,6 +28,7 @@ import numpy as np
 
 from arena.dimensions import FieldDimensions, world_to_team
 from controllers.head import LandmarkGlance
+from controllers.trunk_motion import TrunkMotion
 from localisation.mcl import MonteCarloLocaliser, PoseEstimate
 from localisation.mcl_config import MCLConfig
 from localisation.odometry import Odometry
@@ -48,11 +51,12 @@ class SelfLocaliser:
       think_dt: seconds per brain period.
       active_vision: glance at landmarks when uncertain (`controllers.head.LandmarkGlance`).
       config: the filter's parameters.
+      trunk_motion_test: leave the odometry out while the walking trunk does not move (`TrunkMotion`).
     """
 
     def __init__(self, team: str, dims: FieldDimensions, camera_model: str = "ers7",
                  rng: np.random.Generator | None = None, think_dt: float = 0.032, active_vision: bool = True,
-                 config: MCLConfig | None = None):
+                 config: MCLConfig | None = None, trunk_motion_test: bool = True):
         self.team = team
         self.detector = LandmarkDetector(default_landmark_colours(camera_model), dims=dims)
         landmarks = {lm.name: world_to_team(team, lm.x, lm.y) for lm in self.detector.map.all()}
@@ -73,11 +77,15 @@ class SelfLocaliser:
         self._walked = False
         self._was_down = False
         self._camera = None  # (frame, its camera pose in the robot frame) of the last frame searched.
+        self.trunk_motion = TrunkMotion(think_dt) if trunk_motion_test else None
+        self.held_periods = 0  # Walking periods whose odometry was left out (the trunk did not move).
 
     def placed_by_hand(self) -> None:
         """The robot was put somewhere (told or not): its walk stopped; the last period's motion is void."""
         self._walked = False
         self._v_start = np.zeros(3)
+        if self.trunk_motion is not None:
+            self.trunk_motion.reset()
 
     def localise(self, obs, walk, down: bool, cells=None) -> tuple[float, float]:
         """Update from this period's observation; write the estimate into `obs.pose` (and the new
@@ -93,7 +101,10 @@ class SelfLocaliser:
             self._walked = False
         elif self._last_t is not None:
             dt = t - self._last_t
-            velocity = (self._v_start + walk.velocity) / 2 if self._walked else np.zeros(3)
+            # The legs stepped and the trunk stayed (held, or caught on something): no motion.
+            held = self.trunk_motion is not None and self.trunk_motion.update(obs.trunk_quat, self._walked)
+            self.held_periods += held
+            velocity = (self._v_start + walk.velocity) / 2 if self._walked and not held else np.zeros(3)
             self.mcl.predict(self.odometry.step(self._last_t, velocity, dt))
         if self._was_down and not down:
             self.mcl.spread()  # Up again after a fall: where it lies and faces is less sure.

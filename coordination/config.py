@@ -176,7 +176,14 @@ class CoordinationConfig:
         gaze_give_up: a robot whose own ball is lost and whose head looks at the team ball gives
             that spot up for the head after `refute_after_misses` frames that should have shown
             the ball there and did not (`controllers.brain.GAZE_REFUTED_S`). False: it keeps looking.
-            These three are head behaviours, not allocation; they live here because they were
+        glance_on_arrival: each of the search's first looks is held for its time from when the
+            neck's encoders say the head got there (`controllers.brain.GLANCE_ARRIVED`), not from when
+            it was asked for: a head coming from a side turn spent the near look travelling and
+            blurred (docs/coordination.md, "Fifth round"). False: the clock starts at once.
+        gaze_in_reach: the head looks at the team ball only while the pan can bring it to the
+            picture's middle; a spot farther round (behind the robot) makes it search ahead
+            instead of staring at the pan's limit. False: it looks that way regardless.
+            These five are head behaviours, not allocation; they live here because they were
             measured with the roles (docs/coordination.md, "Diagnosis").
     """
 
@@ -212,6 +219,8 @@ class CoordinationConfig:
     centring_tracker: bool = True
     search_glances: bool = True
     gaze_give_up: bool = True
+    glance_on_arrival: bool = True
+    gaze_in_reach: bool = True
 
     def __post_init__(self) -> None:
         owner = type(self).__name__
@@ -225,7 +234,8 @@ class CoordinationConfig:
             raise ValueError(f"{owner}.decide_on: unknown value {self.decide_on!r}; "
                              f"valid values: {', '.join(DECIDE_ON)}")
         for name in ("team_ball_distance", "own_role_as_sent", "age_heard_rows", "own_row_delayed",
-                     "confirm_given_up", "striker_claim", "centring_tracker", "search_glances", "gaze_give_up"):
+                     "confirm_given_up", "striker_claim", "centring_tracker", "search_glances", "gaze_give_up",
+                     "glance_on_arrival", "gaze_in_reach"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{owner}.{name} must be true or false, got {getattr(self, name)!r}")
         for name in ("w_distance", "w_angle", "rec", "supporter_side_deadband", "striker_hold_bonus", "confirm_s",

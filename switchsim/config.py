@@ -115,6 +115,9 @@ class MatchConfig:
         (the exact pose), or `auto` (the default: `camera` under camera perception, else `noisy`).
       active_vision: with camera localisation, the head glances at a landmark when the pose is
         uncertain (`controllers.head.LandmarkGlance`); false keeps it on the ball.
+      trunk_motion_test: with camera localisation, the walk's odometry is left out while the
+        accelerometer says the walking robot's trunk does not move (held, as in the boxes scenario:
+        `controllers.trunk_motion`); false always integrates the walk's command.
     """
 
     minutes: float = 3.0
@@ -138,6 +141,7 @@ class MatchConfig:
     robot: str = "ers7"
     localisation: str = "auto"
     active_vision: bool = True
+    trunk_motion_test: bool = True
 
     def __post_init__(self):
         _positive("match.minutes", self.minutes)
@@ -173,6 +177,8 @@ class MatchConfig:
                f"got perception={self.perception!r}")
         _check(isinstance(self.active_vision, bool),
                f"match.active_vision={self.active_vision!r} must be true or false")
+        _check(isinstance(self.trunk_motion_test, bool),
+               f"match.trunk_motion_test={self.trunk_motion_test!r} must be true or false")
 
     @property
     def localisation_level(self) -> str:

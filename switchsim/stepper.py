@@ -34,14 +34,32 @@ class SimulationError(RuntimeError):
 class Holds:
     """A scenario's "hold" (the paper's robots held in boxes): the trunk stays put, the legs move.
 
+    The hold puts the trunk back after every physics step, so MuJoCo's accelerometer, computed at
+    the step's start from the free trunk's dynamics, read the trunk falling or pushed by its legs
+    (near free fall, a held robot's attitude filter kept a stale tilt: docs/coordination.md, "Fifth
+    round"). A trunk held in a box is at rest: its accelerometer feels only the support's reaction
+    to gravity. `apply` writes that reading (the site's frame, from the held pose) into the held
+    robots' accelerometer slots, so the body sensors' model adds its noise to what a held ERS-7 reads.
+
     Args:
       data: the match's data.
       robots: the robots' handles, in the match's robot order.
+      model: the match's model (to find each robot's accelerometers); None leaves the readings alone.
     """
 
-    def __init__(self, data: mujoco.MjData, robots):
+    def __init__(self, data: mujoco.MjData, robots, model: mujoco.MjModel | None = None):
         self.data, self.robots = data, robots
         self._poses: dict[int, np.ndarray] = {}  # Robot -> its trunk's qpos[0:7] while held.
+        # Robot -> [(sensordata address, site id)] of its accelerometers.
+        self._accels: dict[int, list[tuple[int, int]]] = {}
+        self._support = np.zeros(3)  # The support's reaction to gravity, world frame (m/s²).
+        if model is not None:
+            self._support = -np.asarray(model.opt.gravity, dtype=float)
+            accels = {int(model.sensor_adr[k]): int(model.sensor_objid[k]) for k in range(model.nsensor)
+                      if model.sensor_type[k] == mujoco.mjtSensor.mjSENS_ACCELEROMETER}
+            for i, r in enumerate(robots):
+                self._accels[i] = [(adr, accels[adr]) for adr in sorted(accels)
+                                   if any(sl.start <= adr < sl.stop for sl in r.sensors.values())]
 
     def hold(self, i: int) -> None:
         """Fix robot i's trunk where it is now (again, if it was held elsewhere)."""
@@ -63,12 +81,17 @@ class Holds:
         return bool(self._poses)
 
     def apply(self) -> None:
-        """Put every held trunk back, at rest (after each physics step)."""
+        """Put every held trunk back, at rest (after each physics step), and give its accelerometers
+        the reading of a trunk at rest there."""
         data = self.data
         for i, pose in self._poses.items():
             a, v = self.robots[i].root_qpos, self.robots[i].root_qvel
             data.qpos[a:a + 7] = pose
             data.qvel[v:v + 6] = 0
+            for adr, site in self._accels.get(i, ()):
+                # The site's orientation at the step's start, which was the held pose (it was put back
+                # after the step before); a reading is the site-frame specific force.
+                data.sensordata[adr:adr + 3] = data.site_xmat[site].reshape(3, 3).T @ self._support
 
 
 class PeriodStepper(Hook):
@@ -98,7 +121,7 @@ class PeriodStepper(Hook):
         self.control_every = control_every
         self.recorder, self.stopwatch, self.pipelined = recorder, stopwatch, pipelined
         self.worker = worker or InlineWorker()
-        self.holds = Holds(data, robots)
+        self.holds = Holds(data, robots, model)
         self._period_start: float | None = None  # Game time at the start of the period being played.
         self.step_by_step = False  # Step tick by tick (as with a hold) even with nothing held.
         self.frames = np.zeros((motion_frames, model.nu))

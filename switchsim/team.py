@@ -36,7 +36,8 @@ def build_brains(config, robots, radio, dims: FieldDimensions,
             camera_model=mc.camera_model, estimate=EstimateConfig(localisation_sigma_xy=mc.pose_noise_xy,
                                     localisation_sigma_theta=mc.pose_noise_heading),
             localisation=level, localisation_rng=rngs[k] if level == "camera" else None,
-            active_vision=mc.active_vision))
+            active_vision=mc.active_vision,
+            trunk_motion_test=mc.trunk_motion_test))
     return brains
 
 

@@ -104,7 +104,19 @@ VARIANTS: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     "switch-no-glances": ("switch", {**PLAIN, "search_glances": False}),
     "switch-no-gaze-give-up": ("switch", {**PLAIN, "gaze_give_up": False}),
     "switch-head-off": ("switch", {**PLAIN, "centring_tracker": False, "search_glances": False, "gaze_give_up": False}),
+    # The fifth round's fixes (docs/coordination.md, "Fifth round"), each off in turn: the search's looks
+    # timed from the head's arrival, the team ball looked at only within the pan's reach, and (a
+    # [match] setting, `VARIANT_MATCH`) the odometry left out while the walking trunk does not move.
+    "switch-no-arrival": ("switch", {"glance_on_arrival": False}),
+    "switch-gaze-any": ("switch", {"gaze_in_reach": False}),
+    "switch-odometry-always": ("switch", {}),
+    # The defaults with `confirm_margin`: a clear, fresh change of striker skips the 0.25-s wait.
+    "switch-margin": ("switch", {"confirm_margin": 0.3}),
     "noswitch": ("noswitch", {}),
+}
+# [match] settings of a variant, beside its [coordination] ones (only those that need some).
+VARIANT_MATCH: Mapping[str, Mapping[str, Any]] = {
+    "switch-odometry-always": {"trunk_motion_test": False},
 }
 DEFAULT_VARIANTS = ("switch", "switch-plain", "switch-own-round", "switch-hold", "switch-confirm", "noswitch")
 
@@ -131,10 +143,11 @@ def build_config(job: Job, variants: Mapping[str, tuple[str, Mapping[str, Any]]]
     """The match configuration of `job`."""
     from switchsim import config as cfg
 
-    strategy, options = variants[job.variant.split(" ")[0]]
+    name = job.variant.split(" ")[0]
+    strategy, options = variants[name]
     options = {**options, **dict(job.options)}
     match = {"perception": job.perception, "seed": job.seed, "coordination": strategy, "team_size": 4,
-             "camera_model": job.camera_model}
+             "camera_model": job.camera_model, **VARIANT_MATCH.get(name, {})}
     if job.kind == "held":
         match.update(minutes=job.window * len(PLACEMENTS) / 60.0, stuck_ball_s=0.0)
     else:
