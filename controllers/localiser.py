@@ -101,10 +101,13 @@ class SelfLocaliser:
             self._walked = False
         elif self._last_t is not None:
             dt = t - self._last_t
-            # The legs stepped and the trunk stayed (held, or caught on something): no motion.
-            held = self.trunk_motion is not None and self.trunk_motion.update(obs.trunk_quat, self._walked)
-            self.held_periods += held
-            velocity = (self._v_start + walk.velocity) / 2 if self._walked and not held else np.zeros(3)
+            velocity = (self._v_start + walk.velocity) / 2 if self._walked else np.zeros(3)
+            if self.trunk_motion is not None:
+                # The legs stepped and the trunk stayed (held, or caught on something): no motion.
+                # Only a period whose odometry would move the robot counts as walking.
+                if self.trunk_motion.update(obs.trunk_quat, bool(np.any(velocity != 0.0))):
+                    velocity = np.zeros(3)
+                    self.held_periods += 1
             self.mcl.predict(self.odometry.step(self._last_t, velocity, dt))
         if self._was_down and not down:
             self.mcl.spread()  # Up again after a fall: where it lies and faces is less sure.

@@ -8,11 +8,18 @@ from switchsim import config as cfg, match as match_lib
 from switchsim.bench import roles
 
 
-def _held_match(perception, placements, window, seed=0, match=None, **coordination):
+def _held_match(perception, placements, window, seed=0, match=None, on_tick=None, **coordination):
     config = cfg.Config().replace(
         match={"perception": perception, "seed": seed, "minutes": window * len(placements) / 60.0,
                "stuck_ball_s": 0.0, **(match or {})}, coordination=coordination)
     m = match_lib.Match(config)
+    if on_tick is not None:
+        tick = m.tick
+
+        def ticked():
+            tick()
+            on_tick(m)
+        m.tick = ticked
     try:
         done = roles.play_held(m, window, placements)
         summary = m.summary()
@@ -72,12 +79,26 @@ def test_held_handover_goes_to_the_nearest_robot_camera_ideal_images():
 
 @pytest.mark.slow
 def test_held_handover_goes_to_the_nearest_robot_camera_ers7():
-    """The default ERS-7 camera and body sensors: every placement still goes to the nearest robot.
-    (Its delay, 0.74 s mean and 1.6 s worst with seed 0, misses the 1 s target at one placement in
-    three: issue 13 stays open. With the lost robot's scan on, one placement never reached it.)"""
-    figures, _, _ = _held_match("camera", (2, 3, 4, 2), 6.0)
+    """The default ERS-7 camera, body sensors and camera localisation (issue 13's held target):
+    every placement goes to the nearest robot, with at most 3 role changes in the team, and the
+    held robots keep their poses while their legs walk (`controllers.trunk_motion`). Measured with
+    seed 0 (docs/coordination.md, "Fifth round"): before the fifth round 1.6 s worst and 6 changes
+    at a placement, held robots' estimates 0.5-3 m off; after it MEASURED_HERE."""
+    poses = {}
+
+    def pose_errors(m):
+        for p in roles.HELD:
+            i = m.names.index(f"blue/{p}")
+            x, y, _ = m.sensors.true_pose(m.data, i)
+            ex, ey, _ = m.brains[i].world_model._own_pose
+            poses.setdefault(p, []).append(math.hypot(ex - x, ey - y))
+
+    figures, _, _ = _held_match("camera", (2, 3, 4, 2), 6.0, on_tick=pose_errors)
     assert figures["placements"] == 3
     assert math.isfinite(figures["handover_max_s"]), figures
+    assert figures["handover_max_s"] <= HANDOVER_BOUND_S, figures
+    assert figures["changes_max"] <= 3, figures  # The issue's target.
+    assert max(max(v) for v in poses.values()) < 0.3, {p: max(v) for p, v in poses.items()}
 
 
 def test_targets_say_met_and_not_met():
