@@ -176,7 +176,8 @@ def test_teammates_who_hear_each_other_agree():
 
 def test_the_search_looks_near_then_far_straight_ahead_before_it_sweeps():
     from controllers.brain import GLANCES
-    brain = _brain(coordination=CoordinationConfig(search_glances=True))
+    # The looks' clocks start at once here (the head is taken to be there; see the next test).
+    brain = _brain(coordination=CoordinationConfig(search_glances=True, glance_on_arrival=False))
     looks = [brain._head(_obs(0.0), None) for _ in range(int(round((sum(s for s, _ in GLANCES) + 0.3) / STEP)))]
     near_n = int(round(GLANCES[0][0] / STEP))
     far_n = int(round(GLANCES[1][0] / STEP))
@@ -187,6 +188,48 @@ def test_the_search_looks_near_then_far_straight_ahead_before_it_sweeps():
     brain._head(_obs(1.0), (0.0, 0.0))
     again = brain._head(_obs(1.0), None)
     assert math.isclose(again[0], math.radians(GLANCES[0][1])) and again[1] == 0.0
+
+
+def _obs_head(t, tilt, pan):
+    """An observation whose neck tilt and head pan encoders read `tilt` and `pan`."""
+    obs = _obs(t)
+    obs.joints = obs.joints.copy()
+    obs.joints[12], obs.joints[13] = tilt, pan
+    return obs
+
+
+def test_a_search_look_is_timed_from_the_heads_arrival():
+    """`glance_on_arrival`: while the encoders read the head far from the near look (coming from a
+    side turn) its clock waits; once there it runs for the look's time; a head that never arrives
+    waits at most `GLANCE_WAIT_S`."""
+    from controllers.brain import GLANCE_WAIT_S, GLANCES
+    near, far = math.radians(GLANCES[0][1]), math.radians(GLANCES[1][1])
+    brain = _brain(coordination=CoordinationConfig(glance_on_arrival=True))
+    travel = int(round(0.4 / STEP))
+    for _ in range(travel):  # 0.4 s on the way from the pan's limit: still the near look.
+        a = brain._head(_obs_head(0.0, -0.4, -1.4), None)
+        assert math.isclose(a[0], near) and a[1] == 0.0
+    n_near = int(round(GLANCES[0][0] / STEP))
+    looks = [brain._head(_obs_head(0.0, near, 0.0), None) for _ in range(n_near + 2)]
+    assert all(math.isclose(a[0], near) for a in looks[:n_near - 1])
+    assert math.isclose(looks[-1][0], far)  # Its time spent at the look: the far look follows.
+    stuck = _brain(coordination=CoordinationConfig(glance_on_arrival=True))
+    n = int(round((GLANCE_WAIT_S + GLANCES[0][0]) / STEP)) + 2
+    looks = [stuck._head(_obs_head(0.0, 0.0, 1.0), None) for _ in range(n)]
+    assert not math.isclose(looks[-1][0], near)  # Waited its most, then looked its time, then on.
+    plain = _brain(coordination=CoordinationConfig(glance_on_arrival=False))
+    looks = [plain._head(_obs_head(0.0, -0.4, -1.4), None) for _ in range(n_near + 2)]
+    assert math.isclose(looks[-1][0], far)  # Without it the clock ran during the travel.
+
+
+@pytest.mark.parametrize("in_reach", [True, False])
+def test_the_head_gazes_at_a_team_ball_only_within_the_pans_reach(in_reach):
+    brain = _brain(coordination=CoordinationConfig(gaze_in_reach=in_reach))
+    pose = (0.0, 0.0, 0.0)
+    assert brain._gaze_at(1.0, (0.5, 0.4), pose) == (0.5, 0.4)  # 39 degrees to the left: looked at.
+    behind = brain._gaze_at(1.0, (-0.6, -0.7), pose)  # 131 degrees round: beyond the pan's 88.
+    assert (behind is None) == in_reach
+    assert brain._gaze_at(1.0, (-0.6, -0.7), (0.0, 0.0, -2.0)) == (-0.6, -0.7)  # Turned towards it.
 
 
 def test_without_glances_the_search_scans_at_once():

@@ -21,7 +21,7 @@ def test_defaults_are_valid_and_documented_choices():
     ("w_distance", -1.0), ("w_angle", math.nan), ("rec", -0.1), ("rec", math.inf), ("lost_ball_distance", 0.0),
     ("ball_seen_timeout", -1), ("teammate_timeout", 0), ("message_rate_hz", 0.0), ("ball_age_tau", -2.0),
     ("supporter_side_deadband", -0.5), ("goalkeeper_distance", 0.0), ("rec", "0.3"), ("rec", True),
-    ("centring_tracker", 1), ("search_glances", "yes"), ("gaze_give_up", None),
+    ("centring_tracker", 1), ("search_glances", "yes"), ("gaze_give_up", None), ("glance_on_arrival", 0), ("gaze_in_reach", "no"),
 ])
 def test_bad_coordination_values_name_the_field(field, value):
     with pytest.raises(ValueError, match=field):

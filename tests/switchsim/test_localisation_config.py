@@ -18,6 +18,7 @@ def test_auto_is_camera_under_camera_perception_and_noisy_otherwise():
     (dict(localisation="gps"), "match.localisation='gps' is not one of"),
     (dict(localisation="camera", perception="global"), "needs match.perception='camera'"),
     (dict(active_vision="yes"), "match.active_vision"),
+    (dict(trunk_motion_test=1), "match.trunk_motion_test"),
 ])
 def test_bad_localisation_values_are_named(match, message):
     with pytest.raises(cfg.ConfigError, match=message):
