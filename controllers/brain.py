@@ -94,6 +94,8 @@ class Brain:
       active_vision: under camera localisation, glance at landmarks when the pose is uncertain.
       trunk_motion_test: under camera localisation, leave the walk's odometry out while the trunk
         does not move (`controllers.trunk_motion`).
+      landmark_scan: under camera localisation with active vision, a lost robot scans the whole
+        pan for landmarks (`controllers.head.LandmarkGlance`'s `scan`).
 
     Attributes:
       world_model: its model of its team (`coordination.world_model.WorldModel`): teammates'
@@ -106,7 +108,7 @@ class Brain:
                  skill_registry: Mapping[Role, role_skills_lib.RoleSkillFactory] | None = None,
                  camera_model: str = "ers7", localisation: str = "noisy",
                  localisation_rng: np.random.Generator | None = None, active_vision: bool = True,
-                 trunk_motion_test: bool = True):
+                 trunk_motion_test: bool = True, landmark_scan: bool = False):
         if not (isinstance(motion_frames, int) and motion_frames >= 1):
             raise ValueError(f"motion_frames={motion_frames!r} must be a positive integer")
         self.team, self.player = team, player
@@ -152,7 +154,7 @@ class Brain:
         self._stand.setflags(write=False)
         self._belief = None
         self.localiser = (SelfLocaliser(team, dims, camera_model, localisation_rng, think_dt, active_vision,
-                                        trunk_motion_test=trunk_motion_test)
+                                        trunk_motion_test=trunk_motion_test, landmark_scan=landmark_scan)
                           if localisation == "camera" else None)
         # The team ball the head looks at while the robot's own ball is lost, the frames it should have
         # been seen there and was not, and (time, spot) of the last such spot given up.

@@ -52,11 +52,12 @@ class SelfLocaliser:
       active_vision: glance at landmarks when uncertain (`controllers.head.LandmarkGlance`).
       config: the filter's parameters.
       trunk_motion_test: leave the odometry out while the walking trunk does not move (`TrunkMotion`).
+      landmark_scan: a lost robot's glance is a whole-pan scan (`LandmarkGlance`'s `scan`).
     """
 
     def __init__(self, team: str, dims: FieldDimensions, camera_model: str = "ers7",
                  rng: np.random.Generator | None = None, think_dt: float = 0.032, active_vision: bool = True,
-                 config: MCLConfig | None = None, trunk_motion_test: bool = True):
+                 config: MCLConfig | None = None, trunk_motion_test: bool = True, landmark_scan: bool = False):
         self.team = team
         self.detector = LandmarkDetector(default_landmark_colours(camera_model), dims=dims)
         landmarks = {lm.name: world_to_team(team, lm.x, lm.y) for lm in self.detector.map.all()}
@@ -66,7 +67,7 @@ class SelfLocaliser:
         self.think_dt = think_dt
         looks = [(*landmarks[lm.name], BEACON_LOOK_Z) for lm in self.detector.map.beacons]
         looks += [(*landmarks[lm.name], POST_LOOK_Z) for lm in self.detector.map.posts]
-        self.glancer = LandmarkGlance(looks) if active_vision else None
+        self.glancer = LandmarkGlance(looks, scan=landmark_scan) if active_vision else None
         self.estimate: PoseEstimate = self.mcl.estimate()
         self.last_percepts: list = []
         self.seconds = 0.0  # Wall time in detection and the filter.

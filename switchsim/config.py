@@ -118,6 +118,9 @@ class MatchConfig:
       trunk_motion_test: with camera localisation, the walk's odometry is left out while the
         accelerometer says the walking robot's trunk does not move (held, as in the boxes scenario:
         `controllers.trunk_motion`); false always integrates the walk's command.
+      landmark_scan: with camera localisation and `active_vision`, a lost robot pans its head over
+        the whole reach for landmarks instead of aiming at one (`controllers.head.LandmarkGlance`'s
+        `scan`); off by default (docs/localisation.md, "The scan and held robots").
     """
 
     minutes: float = 3.0
@@ -142,6 +145,7 @@ class MatchConfig:
     localisation: str = "auto"
     active_vision: bool = True
     trunk_motion_test: bool = True
+    landmark_scan: bool = False
 
     def __post_init__(self):
         _positive("match.minutes", self.minutes)
@@ -179,6 +183,8 @@ class MatchConfig:
                f"match.active_vision={self.active_vision!r} must be true or false")
         _check(isinstance(self.trunk_motion_test, bool),
                f"match.trunk_motion_test={self.trunk_motion_test!r} must be true or false")
+        _check(isinstance(self.landmark_scan, bool),
+               f"match.landmark_scan={self.landmark_scan!r} must be true or false")
 
     @property
     def localisation_level(self) -> str:

@@ -48,6 +48,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "(default 15)")
     parser.add_argument("--no-active-vision", action="store_true",
                         help="keep the head on the ball (match.active_vision = false)")
+    parser.add_argument("--landmark-scan", action="store_true",
+                        help="a lost robot pans its whole reach for landmarks (match.landmark_scan = true)")
     parser.add_argument("--plot", type=arg_types.out_file, metavar="FILE.png", default=None,
                         help="plot robot blue/2's estimate against the truth in the first match")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -58,14 +60,15 @@ def _wrap(a):
 
 
 def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool = True,
-             progress: bool = False) -> dict:
+             progress: bool = False, landmark_scan: bool = False) -> dict:
     """One match's samples: errors, recoveries and costs (see the module docstring)."""
     from arena.dimensions import world_to_team
     from switchsim import config as cfg
     from switchsim.match import Match
 
     config = cfg.Config().replace(match={"minutes": minutes, "seed": seed, "perception": "camera",
-                                         "localisation": "camera", "active_vision": active_vision})
+                                         "localisation": "camera", "active_vision": active_vision,
+                                         "landmark_scan": landmark_scan})
     m = Match(config)
     place_rng = np.random.default_rng([seed, 14])  # Its own generator: the match's draws stay as they were.
     rows = []  # (t, robot, position error, heading error)
@@ -142,7 +145,8 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     for k in range(args.matches):
         seed = args.seed + k
-        r = play_one(seed, args.minutes, args.kidnap_every, not args.no_active_vision, progress=not args.quiet)
+        r = play_one(seed, args.minutes, args.kidnap_every, not args.no_active_vision, progress=not args.quiet,
+                     landmark_scan=args.landmark_scan)
         per_match.append(r)
         e = r["rows"]
         print(f"seed {seed}: {len(e)} robot-periods, median {np.median(e[:, 2]):.3f} m / "
@@ -159,7 +163,8 @@ def run(args: argparse.Namespace) -> int:
     print()
     print(f"Self-localisation, camera perception, 4 robots, {args.matches} × {args.minutes:g} min "
           f"(seeds {args.seed}…{args.seed + args.matches - 1}), active vision "
-          f"{'off' if args.no_active_vision else 'on'}; {len(rows)} robot-periods, "
+          f"{'off' if args.no_active_vision else 'on'}{', landmark scan' if args.landmark_scan else ''}; "
+          f"{len(rows)} robot-periods, "
           f"{time.perf_counter() - t0:.0f} s wall")
     print(f"  position error: median {np.median(pos):.3f} m, p90 {np.percentile(pos, 90):.3f} m "
           f"(per match: median {_ci(med_m)}, p90 {_ci(p90_m)})")

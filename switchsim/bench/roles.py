@@ -112,11 +112,14 @@ VARIANTS: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     "switch-odometry-always": ("switch", {}),
     # The defaults with `confirm_margin`: a clear, fresh change of striker skips the 0.25-s wait.
     "switch-margin": ("switch", {"confirm_margin": 0.3}),
+    # The defaults with the lost robot's whole-pan landmark scan (a [match] setting, `landmark_scan`).
+    "switch-scan": ("switch", {}),
     "noswitch": ("noswitch", {}),
 }
 # [match] settings of a variant, beside its [coordination] ones (only those that need some).
 VARIANT_MATCH: Mapping[str, Mapping[str, Any]] = {
     "switch-odometry-always": {"trunk_motion_test": False},
+    "switch-scan": {"landmark_scan": True},
 }
 DEFAULT_VARIANTS = ("switch", "switch-plain", "switch-own-round", "switch-hold", "switch-confirm", "noswitch")
 

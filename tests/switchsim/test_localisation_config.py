@@ -19,6 +19,7 @@ def test_auto_is_camera_under_camera_perception_and_noisy_otherwise():
     (dict(localisation="camera", perception="global"), "needs match.perception='camera'"),
     (dict(active_vision="yes"), "match.active_vision"),
     (dict(trunk_motion_test=1), "match.trunk_motion_test"),
+    (dict(landmark_scan="on"), "match.landmark_scan"),
 ])
 def test_bad_localisation_values_are_named(match, message):
     with pytest.raises(cfg.ConfigError, match=message):
@@ -42,3 +43,23 @@ def test_the_command_line_flag_overrides_and_a_bad_one_exits_2(tmp_path, capsys)
     with pytest.raises(SystemExit) as e:
         cli.main(["run", "--localisation", "sonar", "--minutes", "0.01", "--out", str(out)])
     assert e.value.code == 2 and "localisation" in capsys.readouterr().err and not out.exists()
+
+
+def test_the_landmark_scan_setting_reaches_every_brain_s_glances():
+    """`[match] landmark_scan` turns the lost robot's whole-pan scan on in each camera-localising brain
+    (`controllers.head.LandmarkGlance.scan`); it is off by default."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from arena.dimensions import DEFAULT_FIELD, Team
+    from switchsim import team
+
+    radio = SimpleNamespace(join=lambda team, player: None)
+    robots = [SimpleNamespace(slot=SimpleNamespace(team=Team.BLUE, player=p)) for p in (1, 2)]
+    assert cfg.MatchConfig().landmark_scan is False
+    for scan in (False, True):
+        config = cfg.Config().replace(match={"perception": "camera", "landmark_scan": scan})
+        rngs = [np.random.default_rng(k) for k in range(len(robots))]
+        brains = team.build_brains(config, robots, radio, DEFAULT_FIELD, rngs)
+        assert [b.localiser.glancer.scan for b in brains] == [scan, scan]
