@@ -32,6 +32,7 @@ Team colour. Each robot has its own copy of the `team_marker` material
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import types
 from typing import Mapping, Sequence
@@ -264,6 +265,25 @@ class World:
         data.qvel[index.joint_qvel] = 0.0
         if set_ctrl:
             data.ctrl[index.ctrl] = self.home.ctrl
+
+    @functools.cached_property
+    def footprint_radius(self) -> float:
+        """Metres: how far a robot standing in its home posture reaches from its trunk centre in the
+        ground plane (the farthest bounding sphere of its collision geoms; 0.166 m for the ERS-7).
+
+        A referee's placement uses it to put a robot where it touches nothing
+        (`switchsim.decisions.return_position`). Measured on the compiled model, robot 0 placed
+        alone on a scratch copy of the data; 0 in a world without robots."""
+        if not self.robots:
+            return 0.0
+        data = mujoco.MjData(self.model)
+        slot = self.robots[0]
+        self.place_robot(data, slot, (0.0, 0.0, 0.0))
+        mujoco.mj_kinematics(self.model, data)
+        index = self.indices[slot]
+        centre = data.xpos[index.trunk_body_id, :2]
+        return float(max(math.hypot(*(data.geom_xpos[g, :2] - centre)) + self.model.geom_rbound[g]
+                         for g in index.collision_geom_ids))
 
     def place_ball(self, data: mujoco.MjData, x: float, y: float) -> None:
         """Put the ball at rest on the carpet at world (x, y)."""

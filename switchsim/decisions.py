@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Sequence
 
 from arena.dimensions import TEAM_SIGN, FieldDimensions
 
@@ -31,6 +31,12 @@ class Decision:
     def enforce(self, pitch: "Pitch", referee: "Referee", t: float) -> None:
         """What the call changes on the pitch (most calls place something)."""
 
+    def resolve(self, pitch: "Pitch", referee: "Referee", t: float) -> "Decision":
+        """The call as it will be carried out, once the referee has looked at the pitch (where a
+        returning robot can be put down); most calls are what they are. `Referee.apply` logs and
+        enforces what this returns."""
+        return self
+
 
 @dataclasses.dataclass(frozen=True)
 class Goal(Decision):
@@ -45,8 +51,8 @@ class Goal(Decision):
 
     def enforce(self, pitch, referee, t):
         pitch.goal(t, self.team)
-        if referee.rules == "league":
-            pitch.kickoff()
+        if referee.rules == "league":  # Robots serving a penalty wait it out off the field.
+            pitch.kickoff(off_field=[i for i in range(len(referee.robots)) if referee.is_penalised(i, t)])
         else:
             pitch.ball_to_centre(t)
 
@@ -139,29 +145,100 @@ class Obstruction(Decision):
 
 @dataclasses.dataclass(frozen=True)
 class Unpenalise(Decision):
-    """Robot `robot`'s penalty is over: it comes back by the halfway line."""
+    """Robot `robot`'s penalty is over: it comes back on the halfway line by a side line.
+
+    The referee puts it down only where it touches no robot and not the ball
+    (`return_position`): `at` is where (world x, y, heading; filled in by
+    `resolve`), `moved` how far along the line that is from the spot the rule
+    names, which another robot or the ball took (0 when it was free). Its
+    event names `at` and `moved_m` only when the robot was moved."""
 
     robot: int
+    at: tuple[float, float, float] | None = None
+    moved: float = 0.0
     kind: ClassVar[str] = "unpenalise"
 
     def fields(self, names):
-        return {"robot": names[self.robot]}
+        out: dict[str, Any] = {"robot": names[self.robot]}
+        if self.moved > 0 and self.at is not None:
+            out.update(at=[round(float(v), 3) for v in self.at[:2]], moved_m=round(float(self.moved), 3))
+        return out
+
+    def resolve(self, pitch, referee, t):
+        team, player = referee.robots[self.robot]
+        spot = return_position(team, player, referee.dims, pitch.occupied(self.robot),
+                               pitch.world.footprint_radius)
+        if spot is None:
+            return ReturnDelayed(self.robot)
+        rule_x, rule_y, _ = return_position(team, player, referee.dims)
+        return dataclasses.replace(self, at=spot, moved=math.hypot(spot[0] - rule_x, spot[1] - rule_y))
 
     def enforce(self, pitch, referee, t):
-        team, player = referee.robots[self.robot]
-        pitch.place_robot(self.robot, *return_position(team, player, referee.dims))
+        at = self.at if self.at is not None else self.resolve(pitch, referee, t).at
+        if at is not None:
+            pitch.place_robot(self.robot, *at)
 
 
-def return_position(team: str, index_on_team: int, dims: FieldDimensions) -> tuple[float, float, float]:
-    """Where a penalised robot comes back: on the halfway line by a side line, facing into the field.
+@dataclasses.dataclass(frozen=True)
+class ReturnDelayed(Decision):
+    """Robot `robot`'s penalty is over, but the whole halfway line is taken: it waits off the
+    field `RETURN_RETRY_S` more and the referee tries again."""
 
-    World frame. Robots alternate between the two side lines so two returning
-    robots do not land on each other.
+    robot: int
+    kind: ClassVar[str] = "return_delayed"
+
+    def fields(self, names):
+        return {"robot": names[self.robot], "retry_s": RETURN_RETRY_S}
+
+    def enforce(self, pitch, referee, t):
+        referee.penalised_until[self.robot] = t + RETURN_RETRY_S
+
+
+RETURN_SIDE_INSET = 0.15  # Metres inside the side line of the spot the rule names.
+RETURN_OWN_HALF = 0.3  # Metres from the halfway line into the robot's own half.
+# Metres the referee moves a returning robot along the line per try when the spot is taken: a
+# fraction of the robot's 0.166 m footprint radius, so no free gap much wider than a robot is missed.
+RETURN_STEP = 0.05
+RETURN_RETRY_S = 1.0  # Seconds a robot waits when no spot on the line is free (then tried again).
+
+
+def return_line(team: str, index_on_team: int, dims: FieldDimensions) -> list[tuple[float, float, float]]:
+    """The spots a returning robot may be put down on, in the order the referee tries them.
+
+    World frame (x, y, heading). First the spot the rule names (`return_position`
+    without obstacles), then every `RETURN_STEP` along the line toward the field's
+    centre line (y = 0); then the same from the other side line. The robot faces
+    into the field, away from the side line it is nearer to.
     """
-    side = 1.0 if index_on_team % 2 == 0 else -1.0
-    y = side * (dims.half_width - 0.15)
-    x = -TEAM_SIGN[team] * 0.3  # Just inside the own half.
-    return x, y, -side * math.pi / 2
+    first = 1.0 if index_on_team % 2 == 0 else -1.0
+    x = -TEAM_SIGN[team] * RETURN_OWN_HALF  # Just inside the own half.
+    far = dims.half_width - RETURN_SIDE_INSET
+    steps = int(far // RETURN_STEP)
+    spots = []
+    for side in (first, -first):
+        for k in range(steps + 1):
+            y = side * (far - k * RETURN_STEP)
+            spots.append((x, y, -side * math.pi / 2))
+    return spots
+
+
+def return_position(team: str, index_on_team: int, dims: FieldDimensions,
+                    occupied: Sequence[tuple[float, float, float]] = (),
+                    footprint: float = 0.0) -> tuple[float, float, float] | None:
+    """Where a penalised robot comes back: by the halfway line, facing into the field.
+
+    World frame. The rule's spot is on the own half by a side line; robots
+    alternate between the two side lines by their number. A human referee never
+    puts a robot down on another: a robot whose `footprint` (its reach from the
+    trunk centre, metres) would overlap any of the `occupied` discs (x, y,
+    radius: the other robots' collision geoms and the ball, `Pitch.occupied`)
+    goes to the first free spot of `return_line`; None when every spot is taken.
+    With no obstacles it is the rule's spot.
+    """
+    for x, y, heading in return_line(team, index_on_team, dims):
+        if all(math.hypot(x - ox, y - oy) >= footprint + r for ox, oy, r in occupied):
+            return x, y, heading
+    return None
 
 
 def off_field_position(robot_index: int, dims: FieldDimensions) -> tuple[float, float, float]:

@@ -11,13 +11,13 @@ the referee's rest clock, the stats' first-touch clock) hear of it.
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, Collection
 
 import mujoco
 import numpy as np
 
 from arena import composer
-from arena.dimensions import FieldDimensions, Team
+from arena.dimensions import BALL_RADIUS, FieldDimensions, Team
 from switchsim import outputs
 from switchsim.contacts import BallTouches, Contacts
 from switchsim.hooks import Hooks
@@ -60,6 +60,7 @@ class Pitch:
         # Placements a robot is told of (the referee's, at poses the rules name), world frame, until
         # the sensing hands them to the brains (`switchsim.sensing.Sensing.placements`).
         self.announced: dict[int, tuple[float, float, float]] = {}
+        self._scratch: mujoco.MjData | None = None  # For `occupied`'s kinematics, made on first use.
 
     def look(self) -> None:
         """Take this tick's truth: who touches whom now, and each robot's drive (before any placement
@@ -89,6 +90,30 @@ class Pitch:
         qvel = self.data.qvel
         return np.array([qvel[r.root_qvel:r.root_qvel + 2] for r in self.robots]).reshape(-1, 2)
 
+    def occupied(self, exclude: int) -> list[tuple[float, float, float]]:
+        """What a robot put down now must keep clear of: discs (x, y, radius), world frame, one for
+        the bounding sphere of every collision geom of every robot but `exclude` (standing, walking,
+        fallen or off the field, as they are now) and one for the ball.
+
+        The positions come from a kinematics pass on a scratch copy of the positions, so robots
+        placed earlier in this tick are where they were put, and the live data is not touched."""
+        model = self.model
+        if self._scratch is None:
+            self._scratch = mujoco.MjData(model)
+        scratch = self._scratch
+        scratch.qpos[:] = self.data.qpos
+        mujoco.mj_kinematics(model, scratch)
+        discs = []
+        for k, r in enumerate(self.robots):
+            if k == exclude:
+                continue
+            ids = list(r.collision_geom_ids)
+            for (x, y), radius in zip(scratch.geom_xpos[ids, :2], model.geom_rbound[ids]):
+                discs.append((float(x), float(y), float(radius)))
+        bx, by = self.ball()[:2]
+        discs.append((float(bx), float(by), BALL_RADIUS))
+        return discs
+
     # --- The teleports ---------------------------------------------------------------------------
 
     def place_ball(self, x: float, y: float) -> None:
@@ -115,11 +140,16 @@ class Pitch:
         self.data.ctrl[self.robots[i].ctrl] = self.world.home.ctrl
         self.hooks.on_robot_killed(i)
 
-    def kickoff(self) -> None:
-        """Every robot to its kick-off pose and the ball to the centre spot."""
+    def kickoff(self, off_field: Collection[int] = ()) -> None:
+        """Every robot to its kick-off pose and the ball to the centre spot.
+
+        `off_field`: robots serving a penalty. They stay where they wait, off the field, and
+        come back when their time is up (`switchsim.decisions.Unpenalise`); the others keep the
+        kick-off poses they have in a full team."""
         index = {r.slot: k for k, r in enumerate(self.robots)}
         for slot, pose in composer.kickoff_placements(list(index), self.dims).items():
-            self.place_robot(index[slot], *pose)
+            if index[slot] not in off_field:
+                self.place_robot(index[slot], *pose)
         self.place_ball(0.0, 0.0)
         mujoco.mj_forward(self.model, self.data)
         self.hooks.on_kickoff(self.data.time)

@@ -7,7 +7,9 @@ brain step (32 ms by default): `observe` returns its decisions as typed values
 `apply` carries one out on the pitch (`switchsim.pitch.Pitch`) and logs it.
 As a hook of the match loop (`before_step`) it does both. Its only physical
 powers are the named teleports of the rules: placing the ball, and placing a
-penalised robot (off the field, and back when its time is up). It never stands
+penalised robot (off the field, and back when its time is up, on the halfway
+line where it touches no other robot and not the ball: `decisions.return_position`;
+a robot serving a penalty stays off the field through a kick-off). It never stands
 a fallen robot up: robots get up through their own actuators
 (`controllers.getup`).
 
@@ -56,7 +58,7 @@ import numpy as np
 from arena.dimensions import BALL_RADIUS, GOALKEEPER_PLAYER, FieldDimensions, TEAM_SIGN
 from arena.goals import goal_scored
 from switchsim.decisions import (BallHolding, BallOut, BallStuck, Decision, Goal, Obstruction,  # noqa: F401 - re-exported
-                                 Penalty, Unpenalise, off_field_position, return_position)
+                                 Penalty, ReturnDelayed, Unpenalise, off_field_position, return_position)
 from switchsim.hooks import Hook
 
 if TYPE_CHECKING:
@@ -285,7 +287,9 @@ class Referee(Hook):
     # --- On the pitch -----------------------------------------------------------------------------
 
     def apply(self, pitch: "Pitch", decision: Decision, t: float) -> None:
-        """Log `decision` as an event and carry it out."""
+        """Log `decision` as an event and carry it out (as `decision.resolve` finds it can be: a
+        returning robot goes where it touches nothing)."""
+        decision = decision.resolve(pitch, self, t)
         pitch.events.add(t, decision.kind, **decision.fields(self.names))
         decision.enforce(pitch, self, t)
 

@@ -235,3 +235,56 @@ def test_contact_without_driving_is_not_pushing():
         calls += ref.observe(k * 0.032, np.array([2.0, 1.0, BALL_RADIUS]), xy, np.zeros((2, 2)), [False, False],
                              {(0, 1)}, set(), drive=np.array([[2.0, 0.0], [0.0, 0.0]]))
     assert [(c.robot, c.offence, c.applied) for c in calls] == [(0, "pushing", False)]
+
+
+def test_a_returning_robot_goes_along_the_halfway_line_to_a_free_spot():
+    d = DEFAULT_FIELD
+    rule = decisions.return_position("blue", 2, d)  # No obstacles: the rule's spot, by a side line.
+    assert rule == (-0.3, d.half_width - 0.15, -np.pi / 2)
+    foot = 0.166
+    # A robot standing there (its geoms' discs): the returning one is moved toward the centre,
+    # just far enough to touch neither it nor the ball lying beside it.
+    taken = [(rule[0], rule[1], 0.115), (rule[0] + 0.07, rule[1], 0.064), (rule[0], rule[1] - 0.2, BALL_RADIUS)]
+    x, y, heading = decisions.return_position("blue", 2, d, taken, foot)
+    assert x == rule[0] and heading == rule[2] and 0 < y < rule[1]
+    assert all(np.hypot(x - ox, y - oy) >= foot + r for ox, oy, r in taken)
+    assert rule[1] - y < 0.2 + BALL_RADIUS + foot + decisions.RETURN_STEP  # The first free spot, not any.
+    # That whole side of the line taken: the other side line's spot.
+    side = [(rule[0], yy, 0.1) for yy in np.arange(0.0, d.half_width, 0.1)]
+    assert decisions.return_position("blue", 2, d, side, foot) == (-0.3, -(d.half_width - 0.15), np.pi / 2)
+    # The whole line taken: nowhere (the robot waits).
+    line = side + [(rule[0], -yy, 0.1) for yy in np.arange(0.0, d.half_width, 0.1)]
+    assert decisions.return_position("blue", 2, d, line, foot) is None
+
+
+def test_two_robots_returning_at_once_are_not_put_down_on_each_other():
+    """blue/2 and blue/4 share the rule's return spot (issue 16: a 4 v 4 half blew up, near t = 236 s,
+    after blue/2 was put down on blue/4). Both come back in the same tick: they must land apart."""
+    m = match.Match(config.Config().replace(match={"minutes": 1, "perception": "global", "rules": "league",
+                                                   "opponents": "noswitch"}))
+    a, b = m.names.index("blue/2"), m.names.index("blue/4")
+    for i in (a, b):
+        m.referee.penalise(m.pitch, i, m.data.time, 0.5)
+    m.play(0.6)
+    back = m.events.of_type("unpenalise")
+    assert [e["robot"] for e in back] == ["blue/2", "blue/4"]
+    trunks = m.data.xpos[[m.robots[a].trunk_body_id, m.robots[b].trunk_body_id], :2]
+    assert np.hypot(*(trunks[0] - trunks[1])) > 0.3  # An ERS-7 is about 0.3 m long (scenario.ROBOT_SPACING_M).
+    assert "moved_m" not in back[0] and back[1]["moved_m"] > 0  # The second is moved along the line.
+    m.play(1.0)  # And the physics stays stable.
+    m.close()
+
+
+def test_a_penalised_robot_waits_off_the_field_through_a_kickoff():
+    m = match.Match(config.Config().replace(match={"minutes": 1, "perception": "global", "rules": "league"}))
+    i = m.names.index("blue/3")
+    m.referee.penalise(m.pitch, i, m.data.time, 30.0)
+    off = m.data.qpos[m.robots[i].root_qpos:m.robots[i].root_qpos + 2].copy()
+    m.play(0.2)
+    m.referee.apply(m.pitch, Goal("red", None), m.data.time)  # League rules: a kick-off.
+    assert m.events.events[-1]["type"] == "kickoff"
+    np.testing.assert_allclose(m.data.qpos[m.robots[i].root_qpos:m.robots[i].root_qpos + 2], off, atol=0.05)
+    j = m.names.index("blue/2")  # The others are at their kick-off spots.
+    np.testing.assert_allclose(m.data.xpos[m.robots[j].trunk_body_id, :2],
+                               (-DEFAULT_FIELD.centre_circle_diameter / 2 - 0.25, 0.0), atol=1e-6)
+    m.close()
