@@ -151,7 +151,9 @@ class Unpenalise(Decision):
     (`return_position`): `at` is where (world x, y, heading; filled in by
     `resolve`), `moved` how far along the line that is from the spot the rule
     names, which another robot or the ball took (0 when it was free). Its
-    event names `at` and `moved_m` only when the robot was moved."""
+    event names `at` and `moved_m` only when the robot was moved. A moved
+    robot is not told where it was put (`Pitch.place_robot(announced=False)`):
+    the rules name only the first spot."""
 
     robot: int
     at: tuple[float, float, float] | None = None
@@ -174,9 +176,11 @@ class Unpenalise(Decision):
         return dataclasses.replace(self, at=spot, moved=math.hypot(spot[0] - rule_x, spot[1] - rule_y))
 
     def enforce(self, pitch, referee, t):
-        at = self.at if self.at is not None else self.resolve(pitch, referee, t).at
-        if at is not None:
-            pitch.place_robot(self.robot, *at)
+        resolved = self if self.at is not None else self.resolve(pitch, referee, t)
+        if isinstance(resolved, Unpenalise) and resolved.at is not None:
+            # Told where it is only at the rule's own spot: a robot knew that one from the rules,
+            # not how far along the line a referee carried it (then it finds itself, as after a kidnap).
+            pitch.place_robot(self.robot, *resolved.at, announced=resolved.moved == 0)
 
 
 @dataclasses.dataclass(frozen=True)

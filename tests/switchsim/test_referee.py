@@ -288,3 +288,21 @@ def test_a_penalised_robot_waits_off_the_field_through_a_kickoff():
     np.testing.assert_allclose(m.data.xpos[m.robots[j].trunk_body_id, :2],
                                (-DEFAULT_FIELD.centre_circle_diameter / 2 - 0.25, 0.0), atol=1e-6)
     m.close()
+
+
+def test_a_robot_moved_along_the_line_is_not_told_where_it_was_put():
+    """The rules name the first spot only: a robot put there is told, one carried further is not."""
+    m = match.Match(config.Config().replace(match={"minutes": 1, "perception": "global", "rules": "league"}))
+    a, b = m.names.index("blue/2"), m.names.index("blue/4")
+    rule = decisions.return_position("blue", 4, DEFAULT_FIELD)
+    m.referee.penalise(m.pitch, b, m.data.time, 1.0)
+    m.pitch.announced.clear()
+    m.referee.apply(m.pitch, decisions.Unpenalise(b), m.data.time)  # The spot is free: put there, told.
+    assert m.pitch.announced[b] == rule and "moved_m" not in m.events.events[-1]
+    m.referee.penalise(m.pitch, a, m.data.time, 1.0)
+    m.pitch.announced.clear()
+    m.referee.apply(m.pitch, decisions.Unpenalise(a), m.data.time)  # blue/4 stands on it now.
+    event = m.events.events[-1]
+    assert event["type"] == "unpenalise" and event["moved_m"] > 2 * m.world.footprint_radius - 0.05
+    assert a not in m.pitch.announced
+    m.close()
