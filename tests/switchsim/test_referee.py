@@ -306,3 +306,20 @@ def test_a_robot_moved_along_the_line_is_not_told_where_it_was_put():
     assert event["type"] == "unpenalise" and event["moved_m"] > 2 * m.world.footprint_radius - 0.05
     assert a not in m.pitch.announced
     m.close()
+
+
+def test_a_robot_waits_when_the_whole_halfway_line_is_taken_and_is_tried_again():
+    import types
+    d = DEFAULT_FIELD
+    ref = Referee(d, [("blue", 2)], "league")
+    crowd = [(x, y, 0.2) for x in (-0.3,) for y in np.arange(-d.half_width, d.half_width, 0.1)]
+    pitch = types.SimpleNamespace(occupied=lambda i: crowd, world=types.SimpleNamespace(footprint_radius=0.166))
+    call = decisions.Unpenalise(0).resolve(pitch, ref, 31.0)
+    assert isinstance(call, decisions.ReturnDelayed) and call.fields(ref.names) == {
+        "robot": "blue/2", "retry_s": decisions.RETURN_RETRY_S}
+    call.enforce(pitch, ref, 31.0)
+    assert ref.is_penalised(0, 31.0 + decisions.RETURN_RETRY_S - 0.01)
+    xy, still = np.zeros((1, 2)), np.zeros((1, 2))
+    later = ref.observe(31.0 + decisions.RETURN_RETRY_S, np.array([1.0, 1.0, BALL_RADIUS]), xy, still, [False],
+                        set(), set())
+    assert [type(c) for c in later] == [decisions.Unpenalise]
