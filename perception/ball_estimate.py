@@ -34,8 +34,8 @@ from typing import NamedTuple
 import numpy as np
 
 from arena.dimensions import BALL_RADIUS
-from perception.camera_geometry import (DEFAULT_INTRINSICS, Intrinsics, Pose, axis_angle_matrix,  # noqa: F401
-                                        camera_in_robot, head_camera_in_trunk, rotation_rpy)
+from perception.camera_geometry import (DEFAULT_INTRINSICS, Intrinsics, Pose, axis_angle_matrix,
+                                        head_camera_in_trunk, rotation_rpy)
 from perception.detector import Detection
 
 
@@ -132,6 +132,13 @@ def robot_frame_from_trunk(trunk_height: float, trunk_roll: float = 0.0, trunk_p
     Positive pitch tips the nose down (rotation about +y), as in `camera_geometry.rotation_rpy`.
     """
     return Pose(np.array([0.0, 0.0, trunk_height]), rotation_rpy(trunk_roll, trunk_pitch, 0.0))
+
+
+def camera_in_robot(neck_tilt: float, head_pan: float, head_nod: float, trunk_height: float,
+                    trunk_roll: float = 0.0, trunk_pitch: float = 0.0) -> Pose:
+    """Head camera pose in the robot frame from the head joint readings and the trunk's height and tilt."""
+    return robot_frame_from_trunk(trunk_height, trunk_roll, trunk_pitch).compose(
+        head_camera_in_trunk(neck_tilt, head_pan, head_nod))
 
 
 def split_trunk_pose(trunk: Pose) -> tuple[tuple[float, float, float], Pose]:

@@ -160,60 +160,13 @@ def head_camera_in_trunk(neck_tilt: float, head_pan: float, head_nod: float) -> 
     frame, looking along the nod frame's +x with z up. Pass the angles as the
     robot reads them (its joint sensors), not as commanded.
     """
-    position, rotation = _head_chain(neck_tilt, head_pan, head_nod)
-    return Pose(np.array(position), np.array(rotation).reshape(3, 3))
-
-
-def camera_in_robot(neck_tilt: float, head_pan: float, head_nod: float, trunk_height: float,
-                    trunk_roll: float = 0.0, trunk_pitch: float = 0.0) -> Pose:
-    """Head camera pose in the robot frame from the head joint readings and the trunk's height and tilt.
-
-    The robot frame's origin is on the ground below the trunk's centre, z up, x along the trunk's
-    heading: the trunk sits `trunk_height` above it, tilted by roll and pitch (`rotation_rpy` with
-    no yaw), and the head chain (`head_camera_in_trunk`) follows. It runs for every frame of every
-    robot, so it is computed in plain floats: a dozen 3 x 3 numpy calls cost several times the
-    arithmetic (docs/localisation.md, "Cost").
-    """
-    head_p, head_r = _head_chain(neck_tilt, head_pan, head_nod)
-    trunk_r = _matmul(_axis_angle((0.0, 1.0, 0.0), trunk_pitch), _axis_angle((1.0, 0.0, 0.0), trunk_roll))
-    p = _matvec(trunk_r, head_p)
-    return Pose(np.array((p[0], p[1], p[2] + trunk_height)), np.array(_matmul(trunk_r, head_r)).reshape(3, 3))
-
-
-def _head_chain(neck_tilt: float, head_pan: float, head_nod: float) -> tuple[tuple, tuple]:
-    """`head_camera_in_trunk` as plain floats: (position (3,), rotation row-major (9,))."""
-    r_tilt = _axis_angle(ers7.NECK_TILT_AXIS, neck_tilt)
-    r_head = _matmul(_matmul(r_tilt, _axis_angle(ers7.HEAD_PAN_AXIS, head_pan)),
-                     _axis_angle(ers7.HEAD_NOD_AXIS, head_nod))
-    neck = _matvec(r_tilt, (0.0, 0.0, ers7.NECK_LENGTH))
-    offset = _matvec(r_head, ers7.CAMERA_OFFSET)
-    base = ers7.NECK_TILT_POSITION
-    return (base[0] + neck[0] + offset[0], base[1] + neck[1] + offset[1], base[2] + neck[2] + offset[2]), r_head
-
-
-def _axis_angle(axis, angle: float) -> tuple:
-    """`axis_angle_matrix` as a row-major 9-tuple of floats."""
-    x, y, z = axis
-    c, s = math.cos(angle), math.sin(angle)
-    t = 1.0 - c
-    return (c + x * x * t, x * y * t - z * s, x * z * t + y * s,
-            y * x * t + z * s, c + y * y * t, y * z * t - x * s,
-            z * x * t - y * s, z * y * t + x * s, c + z * z * t)
-
-
-def _matmul(a: tuple, b: tuple) -> tuple:
-    """The product of two row-major 3 x 3 matrices (9-tuples)."""
-    a0, a1, a2, a3, a4, a5, a6, a7, a8 = a
-    b0, b1, b2, b3, b4, b5, b6, b7, b8 = b
-    return (a0 * b0 + a1 * b3 + a2 * b6, a0 * b1 + a1 * b4 + a2 * b7, a0 * b2 + a1 * b5 + a2 * b8,
-            a3 * b0 + a4 * b3 + a5 * b6, a3 * b1 + a4 * b4 + a5 * b7, a3 * b2 + a4 * b5 + a5 * b8,
-            a6 * b0 + a7 * b3 + a8 * b6, a6 * b1 + a7 * b4 + a8 * b7, a6 * b2 + a7 * b5 + a8 * b8)
-
-
-def _matvec(a: tuple, v) -> tuple:
-    """A row-major 3 x 3 matrix (9-tuple) times a 3-vector."""
-    return (a[0] * v[0] + a[1] * v[1] + a[2] * v[2], a[3] * v[0] + a[4] * v[1] + a[5] * v[2],
-            a[6] * v[0] + a[7] * v[1] + a[8] * v[2])
+    r_tilt = axis_angle_matrix(ers7.NECK_TILT_AXIS, neck_tilt)
+    r_pan = axis_angle_matrix(ers7.HEAD_PAN_AXIS, head_pan)
+    r_nod = axis_angle_matrix(ers7.HEAD_NOD_AXIS, head_nod)
+    neck_top = np.asarray(ers7.NECK_TILT_POSITION, dtype=float) + r_tilt @ np.array([0.0, 0.0, ers7.NECK_LENGTH])
+    r_head = r_tilt @ r_pan @ r_nod
+    position = neck_top + r_head @ np.asarray(ers7.CAMERA_OFFSET, dtype=float)
+    return Pose(position, r_head)
 
 
 def rotation_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
