@@ -57,6 +57,18 @@ physics step (first touch and possession; issue 13), and the summary no longer
 carries the `referee_stand_ups` counter, which nothing fed. Their `qpos`,
 traces, events and role switches are unchanged.
 
+They were re-recorded a sixth time, once, after session 8's changes had all
+landed together. Play changes on purpose in camera perception and in held
+robots only: an ERS-7 brain's ball estimate allows for the trot's pitch error
+(issue 13), a held trunk's accelerometer reads a trunk at rest and the
+localiser leaves the walk's odometry out while the trunk does not move, and
+the head's search times its looks from the head's arrival and gazes at a team
+ball only within the pan's reach (issue 13). So `camera`, `boxes-camera`,
+`boxes-camera-physics-thread` and `every-verb` (its held robot) changed. The
+referee's free return spots (issue 16) left every case as it was (no 20-s
+case has a return onto a taken spot), and so did the `global`,
+`global-physics-thread` and `4v4-league` cases.
+
 A branch that changes play on purpose (a new skill, a retuned walk, another
 allocation) must update them, and say in its commit message why the match
 changed. Print the current ones with
@@ -165,7 +177,7 @@ CASES = {
     "every-verb": lambda: _play_scenario(_every_verb()),
 }
 
-# Recorded after session 7's changes (see the module docstring).
+# Recorded after session 8's changes (see the module docstring).
 EXPECTED: dict[str, dict[str, str]] = {
     'global': {
         "qpos": "efa269da5514b190",
@@ -186,22 +198,22 @@ EXPECTED: dict[str, dict[str, str]] = {
         "summary": "f4f87530771c7785"
     },
     'camera': {
-        "qpos": "21bc41fdd5e191f8",
+        "qpos": "3837f8794a2e6d52",
         "time": "19.999999999999794",
-        "trace.ball": "344c2918028ad605",
-        "trace.ball_estimates": "9d220ee85175a9c8",
-        "trace.pose_estimates": "b72251c3a5055785",
-        "trace.pose_std": "01926cdfa7f97e34",
-        "trace.poses": "ce3349308ed0ef85",
-        "trace.qpos": "d813d536eb8d21a4",
+        "trace.ball": "9fa843639b75c544",
+        "trace.ball_estimates": "453cdc8de5a18ce8",
+        "trace.pose_estimates": "d9891fd77a1cde9f",
+        "trace.pose_std": "f8ab6210547bdeb2",
+        "trace.poses": "253249d611f51089",
+        "trace.qpos": "d4b412c48dda6541",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "20a5420dc989f336",
-        "trace.score": "f0e3706844bb810c",
+        "trace.roles": "ba6eb4bb45f11a51",
+        "trace.score": "7a7a2a6c53564986",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "d43257dd83e238f6",
-        "events": "56d31586e78f3fec",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 1, \"blue/4\": 2}",
-        "summary": "e3f07f03294df9cd"
+        "trace.targets": "7c171a787f80c3e1",
+        "events": "f87bac0cf33f7b69",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 2, \"blue/4\": 1}",
+        "summary": "038c66de3df3a4d6"
     },
     'global-physics-thread': {
         "qpos": "a4d0273d8b26f6aa",
@@ -240,50 +252,50 @@ EXPECTED: dict[str, dict[str, str]] = {
         "summary": "c7c8d0d9abf7049e"
     },
     'boxes-camera': {
-        "qpos": "b1e8bd34d9c7e655",
+        "qpos": "b514df045acf7a88",
         "time": "19.999999999999794",
-        "trace.ball": "1f63e4efa028485b",
-        "trace.ball_estimates": "cd0f699d0664b048",
-        "trace.pose_estimates": "2554ed75465bf329",
-        "trace.pose_std": "a2c6db1707db1c75",
-        "trace.poses": "49ee4eb59972fdc5",
-        "trace.qpos": "0b9870b5c07d7456",
+        "trace.ball": "f7a9e54fdfcf1d4c",
+        "trace.ball_estimates": "ada9d44c0815fde8",
+        "trace.pose_estimates": "0f75268049e7dee1",
+        "trace.pose_std": "314aaba7252914bb",
+        "trace.poses": "3791b0b3ed947c44",
+        "trace.qpos": "a42a30b59692340e",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "8f503f4c7f032209",
+        "trace.roles": "8084841c23244da6",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "a1a891f31122aefa",
-        "events": "f54fc0b9dcf43cf7",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 4, \"blue/3\": 4, \"blue/4\": 4}",
-        "summary": "60b21185d81494be"
+        "trace.targets": "29714e99bdacf76b",
+        "events": "87d6643dc115c712",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 3, \"blue/4\": 3}",
+        "summary": "d6f729689e51885f"
     },
     'boxes-camera-physics-thread': {
-        "qpos": "ceab39d6c4cef226",
+        "qpos": "33137d92dc1b24dd",
         "time": "19.999999999999794",
-        "trace.ball": "cf18c88fa641a41c",
-        "trace.ball_estimates": "f72c11d34b9a0cd5",
-        "trace.pose_estimates": "e8e1250081fb017a",
-        "trace.pose_std": "772d179991cca8cd",
-        "trace.poses": "42412ddc9b242732",
-        "trace.qpos": "0b1e2d25b035c571",
+        "trace.ball": "be1340770b78e6f5",
+        "trace.ball_estimates": "9e610a0d6a2f0d00",
+        "trace.pose_estimates": "0d45e7538b0b1a85",
+        "trace.pose_std": "d7f8d08d14ff83fc",
+        "trace.poses": "0cdb9360c1ebf630",
+        "trace.qpos": "d7dda68e23355e95",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "affd5fe36d08b835",
+        "trace.roles": "28dfc7eed5d4d3cc",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "2032837a314d643f",
-        "events": "dede4f4def0905d4",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 2, \"blue/3\": 3, \"blue/4\": 3}",
-        "summary": "95d4496e318e3fff"
+        "trace.targets": "bf6c39622ca005a7",
+        "events": "7a3f7bb413e2dc05",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 3, \"blue/4\": 3}",
+        "summary": "3120fee69a493005"
     },
     'every-verb': {
-        "qpos": "b2fba54d771d48e0",
+        "qpos": "f63c774cffa64a92",
         "time": "18.016000000000894",
         "trace.ball": "452a5637a0c07ea7",
         "trace.ball_estimates": "aa16accebbadb8a8",
-        "trace.pose_estimates": "f055e4acf78df245",
+        "trace.pose_estimates": "3ad512d6eab8d52b",
         "trace.pose_std": "02ef3e14243e8b2c",
-        "trace.poses": "f34848ba81b336d9",
-        "trace.qpos": "92cfce2efca76fb4",
+        "trace.poses": "27e94bf0ef198a0c",
+        "trace.qpos": "ae147809b054fe8c",
         "trace.robots": "164bf0cb3719953c",
         "trace.roles": "96579aafe208064e",
         "trace.score": "73db09f2d47a2ac8",
@@ -291,7 +303,7 @@ EXPECTED: dict[str, dict[str, str]] = {
         "trace.targets": "eeba1597a3c8ac51",
         "events": "87f99dcae72f9c6d",
         "role_switches": "{\"blue/1\": 0, \"blue/2\": 3, \"blue/3\": 5, \"blue/4\": 1}",
-        "summary": "7685ff1161e31c6f"
+        "summary": "7c3726adfdd1f675"
     }
 }
 
