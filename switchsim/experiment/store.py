@@ -210,8 +210,12 @@ class ResultsStore:
 
     def _check_mark(self, db: sqlite3.Connection) -> bool:
         """Whether `db` is new (no tables, no mark); raises StoreError unless it is new or marked as ours."""
-        app_id = db.execute("PRAGMA application_id").fetchone()[0]
-        tables = sorted(name for (name,) in db.execute("SELECT name FROM sqlite_master WHERE type='table'"))
+        # One statement, so one read snapshot: read apart, a process creating the file between the two
+        # reads showed its tables without their mark (seen once in a clean clone's suite).
+        app_id, names = db.execute(
+            "SELECT (SELECT application_id FROM pragma_application_id()), "
+            "(SELECT group_concat(name, char(10)) FROM sqlite_master WHERE type='table')").fetchone()
+        tables = sorted(names.split("\n")) if names else []
         if app_id == APPLICATION_ID:
             return False
         if app_id != 0:
