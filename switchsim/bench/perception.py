@@ -359,7 +359,8 @@ def _measure(camera_model: str, motion: str, args, world, index, cameras, cam_na
         pitch = math.atan2(m[2], m[8])
         roll = math.atan2(-m[5], m[8])
         head = data.qpos[head_qpos] + joint_rng.normal(0.0, joint_sigma, 3)  # Encoder readings.
-        cam = camera_in_robot(*head, float(data.xpos[index.trunk_body_id, 2]), roll, pitch)
+        height = float(data.xpos[index.trunk_body_id, 2])
+        cam = camera_in_robot(*head, height, roll, pitch)
         est = estimate_ball(det, cam, pose)
         if est is None:
             continue
@@ -367,16 +368,15 @@ def _measure(camera_model: str, motion: str, args, world, index, cameras, cam_na
         row["dist"].append(abs(est.distance - true_d) / true_d)
         if true_d < 1.5:
             signed.append((est.distance - true_d) / true_d)
-            tilted = estimate_ball(det, camera_in_robot(*head, float(data.xpos[index.trunk_body_id, 2]), roll,
-                                                        pitch + math.radians(1.0)), pose)
+            tilted = estimate_ball(det, camera_in_robot(*head, height, roll, pitch + math.radians(1.0)), pose)
             if tilted is not None:
                 per_degree.append(abs(tilted.distance - est.distance) / true_d)
             centre_err.append(_centre_error(det, data.cam_xpos[index.camera_id],
                                             data.cam_xmat[index.camera_id].reshape(3, 3), ball))
+        trot_cams = [camera_in_robot(*head, height, roll, pitch + sign * TROT_PITCH_ERROR) for sign in (-1.0, 1.0)]
         for name, config in trot_configs.items():
-            for sign in (-1.0, 1.0):
-                off = estimate_ball(det, camera_in_robot(*head, float(data.xpos[index.trunk_body_id, 2]), roll,
-                                                         pitch + sign * TROT_PITCH_ERROR), pose, config=config)
+            for trot_cam in trot_cams:
+                off = estimate_ball(det, trot_cam, pose, config=config)
                 if off is not None:
                     trot[name][0 if true_d < 1.5 else 1].append(abs(off.distance - true_d) / true_d)
         row["bear"].append(abs(math.degrees(est.bearing - math.atan2(ball[1] - y0, ball[0] - x0))))
