@@ -200,6 +200,15 @@ class RobotIndex:
     body_ids: tuple[int, ...]
     collision_geom_ids: tuple[int, ...]
 
+    def collision_discs(self, model: mujoco.MjModel, data: mujoco.MjData) -> list[tuple[float, float, float]]:
+        """Ground-plane discs (x, y, radius), world frame, metres: one for the bounding sphere of each
+        of its collision geoms, where `data`'s last kinematics pass put them. What a referee's placement
+        keeps clear of (`switchsim.pitch.Pitch.occupied`) and how far a robot reaches
+        (`World.footprint_radius`)."""
+        ids = list(self.collision_geom_ids)
+        return [(float(x), float(y), float(radius))
+                for (x, y), radius in zip(data.geom_xpos[ids, :2], model.geom_rbound[ids])]
+
     def sensor(self, data: mujoco.MjData, name: str) -> np.ndarray:
         """The reading (a view into `data.sensordata`) of this robot's sensor `name` (unprefixed)."""
         if name not in self.sensors:
@@ -281,9 +290,8 @@ class World:
         self.place_robot(data, slot, (0.0, 0.0, 0.0))
         mujoco.mj_kinematics(self.model, data)
         index = self.indices[slot]
-        centre = data.xpos[index.trunk_body_id, :2]
-        return float(max(math.hypot(*(data.geom_xpos[g, :2] - centre)) + self.model.geom_rbound[g]
-                         for g in index.collision_geom_ids))
+        cx, cy = (float(v) for v in data.xpos[index.trunk_body_id, :2])
+        return max(math.hypot(x - cx, y - cy) + radius for x, y, radius in index.collision_discs(self.model, data))
 
     def place_ball(self, data: mujoco.MjData, x: float, y: float) -> None:
         """Put the ball at rest on the carpet at world (x, y)."""

@@ -177,7 +177,12 @@ class Unpenalise(Decision):
 
     def enforce(self, pitch, referee, t):
         resolved = self if self.at is not None else self.resolve(pitch, referee, t)
-        if isinstance(resolved, Unpenalise) and resolved.at is not None:
+        if not isinstance(resolved, Unpenalise):
+            # Enforced without `Referee.apply`'s resolve, and the line is taken: the robot still
+            # waits and is tried again, as the resolved call would have had it.
+            resolved.enforce(pitch, referee, t)
+            return
+        if resolved.at is not None:
             # Told where it is only at the rule's own spot: a robot knew that one from the rules,
             # not how far along the line a referee carried it (then it finds itself, as after a kidnap).
             pitch.place_robot(self.robot, *resolved.at, announced=resolved.moved == 0)

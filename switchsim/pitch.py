@@ -105,11 +105,8 @@ class Pitch:
         mujoco.mj_kinematics(model, scratch)
         discs = []
         for k, r in enumerate(self.robots):
-            if k == exclude:
-                continue
-            ids = list(r.collision_geom_ids)
-            for (x, y), radius in zip(scratch.geom_xpos[ids, :2], model.geom_rbound[ids]):
-                discs.append((float(x), float(y), float(radius)))
+            if k != exclude:
+                discs.extend(r.collision_discs(model, scratch))
         bx, by = self.ball()[:2]
         discs.append((float(bx), float(by), BALL_RADIUS))
         return discs

@@ -308,6 +308,18 @@ def test_a_robot_moved_along_the_line_is_not_told_where_it_was_put():
     m.close()
 
 
+def test_an_unresolved_return_enforced_on_a_taken_line_still_waits():
+    """`Unpenalise.enforce` resolves a call that was not resolved first; when the line is taken the
+    robot must wait and be tried again (it was left neither placed nor waiting)."""
+    import types
+    d = DEFAULT_FIELD
+    ref = Referee(d, [("blue", 2)], "league")
+    crowd = [(-0.3, y, 0.2) for y in np.arange(-d.half_width, d.half_width, 0.1)]
+    pitch = types.SimpleNamespace(occupied=lambda i: crowd, world=types.SimpleNamespace(footprint_radius=0.166))
+    decisions.Unpenalise(0).enforce(pitch, ref, 31.0)
+    assert ref.is_penalised(0, 31.0 + decisions.RETURN_RETRY_S - 0.01)
+
+
 def test_a_robot_waits_when_the_whole_halfway_line_is_taken_and_is_tried_again():
     import types
     d = DEFAULT_FIELD
