@@ -97,6 +97,9 @@ class Brain:
         does not move (`controllers.trunk_motion`).
       landmark_scan: under camera localisation with active vision, a lost robot scans the whole
         pan for landmarks (`controllers.head.LandmarkGlance`'s `scan`).
+      landmark_variety_s: under camera localisation with active vision, a robot whose frames showed
+        fewer than two landmarks over this many seconds glances at another (`LandmarkGlance`'s
+        `variety_s`; 0: off).
       ball_reanchor: under camera localisation, move the own ball belief with each correction of the
         pose estimate (`perception.ball_filter.BallFilter.reanchor`): the ball stays where the camera
         put it relative to the robot.
@@ -112,7 +115,8 @@ class Brain:
                  skill_registry: Mapping[Role, role_skills_lib.RoleSkillFactory] | None = None,
                  camera_model: str = "ers7", localisation: str = "noisy",
                  localisation_rng: np.random.Generator | None = None, active_vision: bool = True,
-                 trunk_motion_test: bool = True, landmark_scan: bool = False, ball_reanchor: bool = True):
+                 trunk_motion_test: bool = True, landmark_scan: bool = False, ball_reanchor: bool = True,
+                 landmark_variety_s: float = 0.0):
         if not (isinstance(motion_frames, int) and motion_frames >= 1):
             raise ValueError(f"motion_frames={motion_frames!r} must be a positive integer")
         self.team, self.player = team, player
@@ -158,7 +162,8 @@ class Brain:
         self._stand.setflags(write=False)
         self._belief = None
         self.localiser = (SelfLocaliser(team, dims, camera_model, localisation_rng, think_dt, active_vision,
-                                        trunk_motion_test=trunk_motion_test, landmark_scan=landmark_scan)
+                                        trunk_motion_test=trunk_motion_test, landmark_scan=landmark_scan,
+                                        landmark_variety_s=landmark_variety_s)
                           if localisation == "camera" else None)
         # The team ball the head looks at while the robot's own ball is lost, the frames it should have
         # been seen there and was not, and (time, spot) of the last such spot given up.

@@ -136,6 +136,18 @@ class LandmarkGlance:
         tracker's 4 rad/s).
       scan_interval_s: least seconds from the start of one scan to the start of the next glance.
       scan_range, scan_z: the scan looks at a point this far (m) and this high (m, a beacon's middle).
+      variety_s: seconds; when above 0, a robot whose frames over the last `variety_s` seconds
+        showed landmarks within less than `variety_angle` of one another (seen from its estimated
+        pose; one landmark, or none, counts as 0) glances too, sure or not, at a landmark in another
+        direction (`saw` tells it what the frames showed; `names` names `landmarks`). Landmarks in
+        one direction only (one beacon; one goal's two posts, 10-25 degrees apart from midfield)
+        fix the pose only up to a sideways offset traded against the heading: a cloud 0.45 m off
+        with a heading 9 degrees off explains both posts of a goal 3 m ahead with evidence 0.8.
+        Resampled on that, the cloud is sure and wrong, and no glance fires: in open play (seeds 0
+        and 1, 2 minutes) such spells, 10-47 s long, were most of the time lost
+        (docs/localisation.md, "The second minute (session 10)"). 0 (the default) leaves it off.
+      variety_angle: radians: the least spread of the recent landmarks' directions that is enough.
+      names: the landmark names, in the order of `landmarks` (needed with `variety_s`).
       scan: whether a lost robot scans at all (off by default: a lost robot aims glances as an
         unsure one does). Measured (docs/localisation.md, "The scan and held robots"): in open play the scan took
         seed 1's p90 position error from 2.74 to 0.275 m, but held robots (lost because their
@@ -149,7 +161,16 @@ class LandmarkGlance:
                  interval_s: float = 2.0, max_pan: float = math.radians(85.0), sweep: float = 0.35,
                  lost_evidence: float = 0.2, scan_std_xy: float = 0.4, scan_std_theta: float = 0.35,
                  scan_evidence: float = 0.17, scan_s: float = 1.2, scan_interval_s: float = 3.0,
-                 scan_range: float = 2.0, scan_z: float = 0.3, scan: bool = False):
+                 scan_range: float = 2.0, scan_z: float = 0.3, scan: bool = False, variety_s: float = 0.0,
+                 variety_angle: float = math.radians(45.0), names=None):
+        if not (math.isfinite(variety_s) and variety_s >= 0):
+            raise ValueError(f"variety_s must be zero or positive seconds, got {variety_s!r}")
+        if not (math.isfinite(variety_angle) and 0 < variety_angle <= math.pi):
+            raise ValueError(f"variety_angle must be in (0, pi] radians, got {variety_angle!r}")
+        if names is not None and len(names) != len(landmarks):
+            raise ValueError(f"names must name each of the {len(landmarks)} landmarks, got {len(names)}")
+        if variety_s > 0 and names is None:
+            raise ValueError("variety_s needs the landmarks' names")
         if not (glance_s > 0 and interval_s >= glance_s):
             raise ValueError(f"need 0 < glance_s <= interval_s, got {glance_s!r}, {interval_s!r}")
         if not (scan_s > 0 and scan_interval_s >= scan_s):
@@ -170,9 +191,27 @@ class LandmarkGlance:
         self._next = -math.inf
         self._target: tuple[float, float, float] | None = None
         self.glances = 0  # Glances started, in all (the benchmark counts them).
+        self.variety_s, self.variety_angle = float(variety_s), float(variety_angle)
+        self.names = list(names) if names is not None else None
+        self._seen: dict[str, float] = {}  # Landmark name -> the last capture time a frame showed it.
+        self.variety_glances = 0  # Glances started because the frames lacked variety (the robot was sure).
 
     def reset(self) -> None:
         self._until, self._next, self._target, self._scanning = -math.inf, -math.inf, None, False
+
+    def saw(self, t: float, names) -> None:
+        """A frame captured at game time `t` showed these landmarks (their names)."""
+        for name in names:
+            self._seen[name] = t
+
+    def _recent(self, t: float, pose) -> list[float]:
+        """Directions (team frame, radians) from `pose` to the landmarks seen in the last `variety_s`."""
+        out = []
+        for k, name in enumerate(self.names):
+            if self._seen.get(name, -math.inf) >= t - self.variety_s:
+                x, y, _ = self.landmarks[k]
+                out.append(math.atan2(y - pose[1], x - pose[0]))
+        return out
 
     def target(self, t: float, pose, std_xy: float, std_theta: float,
                evidence: float = 1.0) -> tuple[float, float, float] | None:
@@ -180,7 +219,11 @@ class LandmarkGlance:
         if t < self._until:
             return self._swept(t, pose)
         sure = std_xy <= self.std_xy and std_theta <= self.std_theta and evidence >= self.lost_evidence
-        if t < self._next or sure:
+        if t < self._next:
+            return None
+        recent = self._recent(t, pose) if self.variety_s > 0 else None
+        narrow = recent is not None and _spread(recent) < self.variety_angle
+        if sure and not narrow:
             return None
         if self.scan and (std_xy > self.scan_std_xy or std_theta > self.scan_std_theta
                           or evidence < self.scan_evidence):
@@ -190,17 +233,35 @@ class LandmarkGlance:
             self.glances += 1
             self.scans += 1
             return self._swept(t, pose)
-        best, best_turn = None, math.inf
-        for point in self.landmarks:
-            turn = abs(wrap_angle(math.atan2(point[1] - pose[1], point[0] - pose[0]) - pose[2]))
-            if turn <= self.max_pan and turn < best_turn:
-                best, best_turn = point, turn
+        best = self._nearest(pose, recent if narrow else None)
         if best is None:
             return None
+        if sure:
+            self.variety_glances += 1
         self._target, self._until, self._next, self._scanning = best, t + self.glance_s, t + self.interval_s, False
         self._start = t
         self.glances += 1
         return self._swept(t, pose)
+
+    def _nearest(self, pose, recent) -> tuple[float, float, float] | None:
+        """The landmark nearest the heading within the pan's reach; with `recent` (directions of the
+        landmarks seen lately), only one that widens their spread to `variety_angle`, or failing that
+        the one that widens it most (None if none widens it)."""
+        best, best_key = None, (math.inf, math.inf)
+        for point in self.landmarks:
+            direction = math.atan2(point[1] - pose[1], point[0] - pose[0])
+            turn = abs(wrap_angle(direction - pose[2]))
+            if turn > self.max_pan:
+                continue
+            key = (0.0, turn)
+            if recent:  # (None: any landmark; none seen lately: any, nearest the heading.)
+                spread = _spread(recent + [direction])
+                if spread <= _spread(recent) + 1e-9:
+                    continue  # Nothing new: in the arc already seen.
+                key = (0.0, turn) if spread >= self.variety_angle else (1.0, -spread)
+            if key < best_key:
+                best, best_key = point, key
+        return best
 
     def _swept(self, t: float, pose) -> tuple[float, float, float]:
         """The target turned about the robot by the sweep's angle now (a scan's: the pan's whole reach)."""
@@ -215,3 +276,12 @@ class LandmarkGlance:
         dx, dy = x - pose[0], y - pose[1]
         c, s = math.cos(angle), math.sin(angle)
         return pose[0] + c * dx - s * dy, pose[1] + s * dx + c * dy, z
+
+
+def _spread(directions: list[float]) -> float:
+    """The width (radians) of the narrowest arc holding all `directions`; 0 for one or none."""
+    if len(directions) < 2:
+        return 0.0
+    a = sorted(d % (2 * math.pi) for d in directions)
+    gaps = [b - c for b, c in zip(a[1:], a[:-1])] + [a[0] + 2 * math.pi - a[-1]]
+    return 2 * math.pi - max(gaps)

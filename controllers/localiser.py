@@ -53,11 +53,14 @@ class SelfLocaliser:
       config: the filter's parameters.
       trunk_motion_test: leave the odometry out while the walking trunk does not move (`TrunkMotion`).
       landmark_scan: a lost robot's glance is a whole-pan scan (`LandmarkGlance`'s `scan`).
+      landmark_variety_s: a robot whose frames showed fewer than two landmarks over this many seconds
+        glances at another (`LandmarkGlance`'s `variety_s`; 0: off).
     """
 
     def __init__(self, team: str, dims: FieldDimensions, camera_model: str = "ers7",
                  rng: np.random.Generator | None = None, think_dt: float = 0.032, active_vision: bool = True,
-                 config: MCLConfig | None = None, trunk_motion_test: bool = True, landmark_scan: bool = False):
+                 config: MCLConfig | None = None, trunk_motion_test: bool = True, landmark_scan: bool = False,
+                 landmark_variety_s: float = 0.0):
         self.team = team
         self.detector = LandmarkDetector(default_landmark_colours(camera_model), dims=dims)
         landmarks = {lm.name: world_to_team(team, lm.x, lm.y) for lm in self.detector.map.all()}
@@ -67,7 +70,9 @@ class SelfLocaliser:
         self.think_dt = think_dt
         looks = [(*landmarks[lm.name], BEACON_LOOK_Z) for lm in self.detector.map.beacons]
         looks += [(*landmarks[lm.name], POST_LOOK_Z) for lm in self.detector.map.posts]
-        self.glancer = LandmarkGlance(looks, scan=landmark_scan) if active_vision else None
+        names = [lm.name for lm in self.detector.map.beacons] + [lm.name for lm in self.detector.map.posts]
+        self.glancer = LandmarkGlance(looks, scan=landmark_scan, variety_s=landmark_variety_s,
+                                      names=names) if active_vision else None
         self.estimate: PoseEstimate = self.mcl.estimate()
         self.last_percepts: list = []
         self.seconds = 0.0  # Wall time in detection and the filter.
@@ -131,6 +136,8 @@ class SelfLocaliser:
             since = self.odometry.since(frame.t)
             if self.last_percepts:
                 self.mcl.update(self.last_percepts, since)
+                if self.glancer is not None and self.glancer.variety_s > 0:
+                    self.glancer.saw(frame.t, [p.name for p in self.last_percepts])
             self.frames += 1
         self.estimate = est = self.mcl.estimate()
         obs.pose = est.pose

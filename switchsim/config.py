@@ -121,6 +121,10 @@ class MatchConfig:
       landmark_scan: with camera localisation and `active_vision`, a lost robot pans its head over
         the whole reach for landmarks instead of aiming at one (`controllers.head.LandmarkGlance`'s
         `scan`); off by default (docs/localisation.md, "The scan and held robots").
+      landmark_variety_s: with camera localisation and `active_vision`, a robot whose frames showed
+        fewer than two distinct landmarks over the last this many seconds glances at one it has not
+        seen, even when its filter is sure (`controllers.head.LandmarkGlance`'s `variety_s`); 0 (the
+        default) is off (docs/localisation.md, "The second minute (session 10)").
       ball_reanchor: with camera localisation, a brain moves its own ball belief with each correction
         of its pose estimate, so the ball stays where its camera put it relative to the robot
         (`perception.ball_filter.BallFilter.reanchor`; docs/camera_model.md, "A ball near the robot").
@@ -150,6 +154,7 @@ class MatchConfig:
     trunk_motion_test: bool = True
     landmark_scan: bool = False
     ball_reanchor: bool = True
+    landmark_variety_s: float = 0.0
 
     def __post_init__(self):
         _positive("match.minutes", self.minutes)
@@ -191,6 +196,7 @@ class MatchConfig:
                f"match.landmark_scan={self.landmark_scan!r} must be true or false")
         _check(isinstance(self.ball_reanchor, bool),
                f"match.ball_reanchor={self.ball_reanchor!r} must be true or false")
+        _non_negative("match.landmark_variety_s", self.landmark_variety_s)
 
     @property
     def localisation_level(self) -> str:

@@ -50,6 +50,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="keep the head on the ball (match.active_vision = false)")
     parser.add_argument("--landmark-scan", action="store_true",
                         help="a lost robot pans its whole reach for landmarks (match.landmark_scan = true)")
+    parser.add_argument("--landmark-variety", type=arg_types.non_negative_float, default=None, metavar="S",
+                        help="a robot whose frames showed fewer than two landmarks over S seconds glances at "
+                             "another (match.landmark_variety_s = S; default: the config's)")
     parser.add_argument("--plot", type=arg_types.out_file, metavar="FILE.png", default=None,
                         help="plot robot blue/2's estimate against the truth in the first match")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -60,7 +63,7 @@ def _wrap(a):
 
 
 def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool = True,
-             progress: bool = False, landmark_scan: bool = False) -> dict:
+             progress: bool = False, landmark_scan: bool = False, landmark_variety_s: float | None = None) -> dict:
     """One match's samples: errors, recoveries and costs (see the module docstring)."""
     from arena.dimensions import world_to_team
     from switchsim import config as cfg
@@ -69,6 +72,8 @@ def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool
     config = cfg.Config().replace(match={"minutes": minutes, "seed": seed, "perception": "camera",
                                          "localisation": "camera", "active_vision": active_vision,
                                          "landmark_scan": landmark_scan})
+    if landmark_variety_s is not None:
+        config = config.replace(match={"landmark_variety_s": landmark_variety_s})
     m = Match(config)
     place_rng = np.random.default_rng([seed, 14])  # Its own generator: the match's draws stay as they were.
     rows = []  # (t, robot, position error, heading error)
@@ -115,6 +120,7 @@ def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool
         convert_cpu = sum(b.convert_cpu for b in m.brains)
         resets = sum(b.localiser.mcl.resets for b in m.brains)
         glances = sum(b.localiser.glancer.glances for b in m.brains if b.localiser.glancer is not None)
+        variety = sum(b.localiser.glancer.variety_glances for b in m.brains if b.localiser.glancer is not None)
     finally:
         m.close()
     end = minutes * 60.0
@@ -123,7 +129,7 @@ def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool
     return {"rows": np.array(rows).reshape(-1, 4), "recoveries": recov, "plot": np.array(plot).reshape(-1, 5),
             "loc_ms": 1000 * loc_cpu / max(loc_frames, 1), "loc_wall_ms": 1000 * loc_s / max(loc_frames, 1),
             "convert_ms": 1000 * convert_cpu / max(ball_frames, 1), "ball_ms": 1000 * ball_cpu / max(ball_frames, 1),
-            "resets": resets, "glances": glances}
+            "resets": resets, "glances": glances, "variety_glances": variety}
 
 
 def _ci(values) -> str:
@@ -147,11 +153,12 @@ def run(args: argparse.Namespace) -> int:
     for k in range(args.matches):
         seed = args.seed + k
         r = play_one(seed, args.minutes, args.kidnap_every, not args.no_active_vision, progress=not args.quiet,
-                     landmark_scan=args.landmark_scan)
+                     landmark_scan=args.landmark_scan, landmark_variety_s=args.landmark_variety)
         per_match.append(r)
         e = r["rows"]
         print(f"seed {seed}: {len(e)} robot-periods, median {np.median(e[:, 2]):.3f} m / "
-              f"{math.degrees(np.median(e[:, 3])):.1f}°, resets {r['resets']}, glances {r['glances']}",
+              f"{math.degrees(np.median(e[:, 3])):.1f}°, resets {r['resets']}, glances {r['glances']} "
+              f"({r['variety_glances']} for variety), within {np.mean((e[:, 2] <= WITHIN_M) & (np.degrees(e[:, 3]) <= WITHIN_DEG)):.1%}",
               flush=True)
     rows = np.concatenate([r["rows"] for r in per_match])
     pos, head = rows[:, 2], np.degrees(rows[:, 3])
@@ -164,7 +171,8 @@ def run(args: argparse.Namespace) -> int:
     print()
     print(f"Self-localisation, camera perception, 4 robots, {args.matches} × {args.minutes:g} min "
           f"(seeds {args.seed}…{args.seed + args.matches - 1}), active vision "
-          f"{'off' if args.no_active_vision else 'on'}{', landmark scan' if args.landmark_scan else ''}; "
+          f"{'off' if args.no_active_vision else 'on'}{', landmark scan' if args.landmark_scan else ''}"
+          f"{'' if args.landmark_variety is None else f', landmark variety {args.landmark_variety:g} s'}; "
           f"{len(rows)} robot-periods, "
           f"{time.perf_counter() - t0:.0f} s wall")
     print(f"  position error: median {np.median(pos):.3f} m, p90 {np.percentile(pos, 90):.3f} m "

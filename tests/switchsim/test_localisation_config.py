@@ -63,3 +63,26 @@ def test_the_landmark_scan_setting_reaches_every_brain_s_glances():
         rngs = [np.random.default_rng(k) for k in range(len(robots))]
         brains = team.build_brains(config, robots, radio, DEFAULT_FIELD, rngs)
         assert [b.localiser.glancer.scan for b in brains] == [scan, scan]
+
+
+def test_the_landmark_variety_setting_reaches_every_brain_s_glances_and_is_checked():
+    """`[match] landmark_variety_s` sets each camera-localising brain's `LandmarkGlance.variety_s`
+    (0, the default, is off); a negative value is refused with its name."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from arena.dimensions import DEFAULT_FIELD, Team
+    from switchsim import team
+
+    radio = SimpleNamespace(join=lambda team, player: None)
+    robots = [SimpleNamespace(slot=SimpleNamespace(team=Team.BLUE, player=p)) for p in (1, 2)]
+    assert cfg.MatchConfig().landmark_variety_s == 0.0
+    for seconds in (0.0, 4.0):
+        config = cfg.Config().replace(match={"perception": "camera", "landmark_variety_s": seconds})
+        rngs = [np.random.default_rng(k) for k in range(len(robots))]
+        brains = team.build_brains(config, robots, radio, DEFAULT_FIELD, rngs)
+        assert [b.localiser.glancer.variety_s for b in brains] == [seconds, seconds]
+        assert all(len(b.localiser.glancer.names) == len(b.localiser.glancer.landmarks) for b in brains)
+    with pytest.raises(cfg.ConfigError, match="landmark_variety_s"):
+        cfg.MatchConfig(landmark_variety_s=-1.0)
