@@ -92,7 +92,7 @@ class SelfLocaliser:
         """Update from this period's observation; write the estimate into `obs.pose` (and the new
         frame's pose at capture). Returns the estimate's (position std m, heading std rad).
 
-        `cells`: the frame already converted for the colour tables (`perception.colour_table.cells_of_yuv`,
+        `cells`: the frame already converted for the colour tables (`perception.colour_table.colour_codes`,
         shared with the ball detector), or None to convert it here."""
         t0, c0 = time.perf_counter(), time.thread_time()
         t = obs.t

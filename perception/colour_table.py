@@ -12,6 +12,8 @@ model's material colours):
     cells = yuv_cells(rgb)                   # one conversion per frame, shared by every table:
     mask = table.classify_cells(cells)       # the same mask
     cells = cells_of_yuv(yuv)                # a YUV frame (the ERS-7 camera's native output): no conversion
+    codes = colour_codes(yuv)                # the same frame as 16-bit codes: what a brain makes, once a
+    mask = table.classify_cells(codes)       # frame (tables of at most 5 bits); the same mask, faster
 
 The YUV cube (OpenCV's YUV, 8 bits a channel: the ERS-7 camera model's own
 output, `render.camera_model.CameraModel.sense`, or OpenCV's RGB -> YUV of a
@@ -77,6 +79,64 @@ def cells_of_yuv(yuv: np.ndarray, bits: int = 5) -> YuvCells:
 
 _BIG_ENDIAN = not np.little_endian
 
+CODE_BITS = 5  # Tables of at most this many bits a channel can be looked up through `ColourCodes`.
+
+
+class ColourCodes(NamedTuple):
+    """A frame converted once for every colour table of at most `CODE_BITS` bits a channel: each
+    pixel's Y >> 3, U >> 2 and V >> 3 packed into 16 bits as Y' << 11 | U' << 5 | V' ((H, W) uint16),
+    OpenCV's RGB -> BGR565 packing applied to the YUV channels (`colour_codes`). A table's lookup over
+    them (`code_lut`) is one 65 536-entry `cv2.LUT`.
+
+    The same masks as `YuvCells` (U keeps one bit more than a 5-bit table reads, which its lookup
+    drops), at about a third of the cost: one packing call instead of three passes over uint32, and a
+    lookup OpenCV vectorises instead of numpy's gather (docs/localisation.md, "Cost, fifth round";
+    tests/perception/test_colour_table.py checks every one of the 2^24 colours)."""
+
+    codes: np.ndarray
+
+
+def colour_codes(yuv: np.ndarray) -> ColourCodes:
+    """The 16-bit colour codes (`ColourCodes`) of an (H, W, 3) uint8 YUV frame (channels Y, U, V, as
+    `render.camera_model.CameraModel.sense` gives them)."""
+    if yuv.ndim != 3 or yuv.shape[2] != 3 or yuv.dtype != np.uint8:
+        raise ValueError(f"expected an (H, W, 3) uint8 YUV image, got shape {yuv.shape} dtype {yuv.dtype}")
+    # The conversion only truncates and packs: R (here Y) >> 3 into bits 11-15, G (U) >> 2 into 5-10,
+    # B (V) >> 3 into 0-4, stored as one native ushort per pixel (two bytes, read back as uint16).
+    packed = cv2.cvtColor(yuv, cv2.COLOR_RGB2BGR565)
+    return ColourCodes(packed.view(np.uint16).reshape(yuv.shape[:2]))
+
+
+def code_lut(dense: np.ndarray, bits: int) -> np.ndarray:
+    """A 65 536-entry uint8 lookup over `ColourCodes.codes` from one over the dense cell index
+    Y' << 2b | U' << b | V' of a `bits`-bit table (bits <= `CODE_BITS`)."""
+    if not (isinstance(bits, int) and 3 <= bits <= CODE_BITS):
+        raise ValueError(f"colour codes serve tables of 3 to {CODE_BITS} bits a channel, got {bits!r}")
+    code = np.arange(1 << 16, dtype=np.int64)
+    y, u, v = code >> 11, (code >> 5) & 63, code & 31
+    y, u, v = y >> (5 - bits), u >> (6 - bits), v >> (5 - bits)
+    return np.ascontiguousarray(dense[(y << (2 * bits)) | (u << bits) | v], dtype=np.uint8)
+
+
+def _lut16_works() -> bool:
+    """Whether this OpenCV looks 16-bit images up in a 65 536-entry table (OpenCV 5 does, 4.x not)."""
+    try:
+        return int(cv2.LUT(np.full((1, 1), 65535, np.uint16), np.arange(1 << 16, dtype=np.uint16).astype(np.uint8)
+                           )[0, 0]) == 255
+    except cv2.error:
+        return False
+
+
+_LUT16 = _lut16_works()
+
+
+def lookup_codes(lut: np.ndarray, codes: ColourCodes) -> np.ndarray:
+    """`lut` (from `code_lut`) at every pixel of `codes`: (H, W) uint8. One `cv2.LUT` where OpenCV
+    takes 16-bit images, else numpy's gather (the same values)."""
+    if _LUT16:
+        return cv2.LUT(codes.codes, lut)
+    return np.take(lut, codes.codes)
+
 
 def packed_lut(dense: np.ndarray, bits: int) -> np.ndarray:
     """A lookup over `YuvCells.index` from one over the dense cell index Y' << 2b | U' << b | V'."""
@@ -123,6 +183,7 @@ class ColourTable:
         self._lut = np.where(ball.ravel(), 255, 0).astype(np.uint8)
         self._shift = 8 - bits
         self._packed: np.ndarray | None = None  # The lookup over `YuvCells.index`, made on first use.
+        self._coded: np.ndarray | None = None  # The lookup over `ColourCodes.codes`, made on first use.
 
     # --- building --------------------------------------------------------------------------------
 
@@ -171,8 +232,13 @@ class ColourTable:
             return self._lut[_cell_index(rgb, self._shift, self.bits)]
         return self.classify_cells(yuv_cells(rgb, self.bits))
 
-    def classify_cells(self, cells: YuvCells) -> np.ndarray:
-        """The same mask from a frame already converted (`yuv_cells`, with this table's bits)."""
+    def classify_cells(self, cells: "YuvCells | ColourCodes") -> np.ndarray:
+        """The same mask from a frame already converted (`yuv_cells` with this table's bits, or
+        `colour_codes` for a table of at most `CODE_BITS` bits)."""
+        if isinstance(cells, ColourCodes):
+            if self._coded is None:
+                self._coded = code_lut(self._lut, self.bits)  # Raises for a table of more bits.
+            return lookup_codes(self._coded, cells)
         if cells.bits != self.bits:
             raise ValueError(f"YUV cells of {cells.bits} bits a channel given to a {self.bits}-bit colour table")
         if self._packed is None:

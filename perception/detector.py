@@ -152,8 +152,9 @@ class BallDetector:
 
     def mask(self, rgb: np.ndarray | None, cells=None) -> np.ndarray:
         """The (H, W) uint8 mask (255 = ball colour) of an RGB image. `cells`: the same frame already
-        converted for the colour table (`perception.colour_table.yuv_cells` or `cells_of_yuv`), or None
-        to convert here; with a table and `cells`, `rgb` may be None (an ERS-7 frame is never RGB)."""
+        converted for the colour table (`perception.colour_table.colour_codes`, `yuv_cells` or
+        `cells_of_yuv`), or None to convert here; with a table and `cells`, `rgb` may be None (an ERS-7
+        frame is never RGB)."""
         if self.table is not None and cells is not None:
             return self.table.classify_cells(cells)
         if rgb is None or rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:

@@ -24,8 +24,9 @@ import pathlib
 
 import numpy as np
 
-from perception.colour_table import (TABLES_DIR, ColourTable, TableRule, YuvCells, _cell_index, load_cubes,
-                                    load_shipped, packed_lut, save_cubes, yuv_cells)
+from perception.colour_table import (TABLES_DIR, ColourCodes, ColourTable, TableRule, YuvCells,
+                                    _cell_index, code_lut, load_cubes, load_shipped, lookup_codes, packed_lut,
+                                    save_cubes, yuv_cells)
 
 CLASSES = ("beacon_pink", "goal_sky_blue", "goal_yellow")  # Class k is label k + 1 in `classify`.
 PINK, SKY_BLUE, YELLOW = 1, 2, 3  # Label values.
@@ -58,6 +59,7 @@ class LandmarkColours:
             lut[cells] = label
         self._lut = lut
         self._packed = packed_lut(lut, self.bits)  # The same lookup over `YuvCells.index`.
+        self._coded = code_lut(lut, self.bits)  # And over `ColourCodes` (at most 5 bits: above).
 
     @classmethod
     def build(cls, samples, rule: TableRule | None = None, meta: dict | None = None,
@@ -90,9 +92,12 @@ class LandmarkColours:
         """(H, W) uint8 labels of an (H, W, 3) uint8 RGB image: 0 none, `PINK`, `SKY_BLUE`, `YELLOW`."""
         return self.classify_cells(yuv_cells(rgb, self.bits))
 
-    def classify_cells(self, cells: YuvCells) -> np.ndarray:
-        """The same labels from a frame already converted (`perception.colour_table.yuv_cells`, with
-        these tables' bits): the brain converts each frame once for the ball's table and these."""
+    def classify_cells(self, cells: "YuvCells | ColourCodes") -> np.ndarray:
+        """The same labels from a frame already converted (`perception.colour_table.yuv_cells` with
+        these tables' bits, or `colour_codes`): the brain converts each frame once for the ball's
+        table and these."""
+        if isinstance(cells, ColourCodes):
+            return lookup_codes(self._coded, cells)
         if cells.bits != self.bits:
             raise ValueError(f"YUV cells of {cells.bits} bits a channel given to {self.bits}-bit landmark tables")
         return np.take(self._packed, cells.index)

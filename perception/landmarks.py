@@ -51,7 +51,7 @@ import numpy as np
 from arena.dimensions import (BEACON_BAND_HEIGHT, BEACON_RADIUS, DEFAULT_FIELD, GOAL_CROSSBAR_THICKNESS,
                               GOAL_POST_RADIUS, FieldDimensions)
 from perception.camera_geometry import DEFAULT_INTRINSICS, Intrinsics, Pose
-from perception.colour_table import YuvCells, cells_of_yuv
+from perception.colour_table import ColourCodes, YuvCells, colour_codes
 from perception.landmark_map import Landmark, LandmarkMap, landmark_map  # noqa: F401 - re-exported
 from perception.landmark_colours import PINK, SKY_BLUE, YELLOW, LandmarkColours, default_landmark_colours
 
@@ -189,27 +189,30 @@ class LandmarkDetector:
         self._rotation: list = []
         self._rotation_of: Pose | None = None  # The camera whose rotation `_rotation` holds, as lists.
 
-    def detect(self, rgb: np.ndarray | None, camera: Pose, cells: YuvCells | None = None,
+    def detect(self, rgb: np.ndarray | None, camera: Pose, cells: YuvCells | ColourCodes | None = None,
                yuv: np.ndarray | None = None) -> list[LandmarkPercept]:
         """Every beacon and goal post seen in `rgb`, taken from `camera` (its pose in the robot frame).
 
         `cells`: the same frame already converted for the colour tables
-        (`perception.colour_table.yuv_cells` or `cells_of_yuv`, shared with the ball detector), or None
-        to convert here. `yuv`: the frame in YUV instead of `rgb` (an ERS-7 camera frame: the camera
-        model's native output), which is then never converted whole: only the few pixels beside a goal
-        post that the occlusion test reads are turned into RGB."""
+        (`perception.colour_table.colour_codes`, what a brain shares with the ball detector, or
+        `yuv_cells` / `cells_of_yuv`), or None to convert here. `yuv`: the frame in YUV instead of
+        `rgb` (an ERS-7 camera frame: the camera model's native output), which is then never converted
+        whole: only the few pixels beside a goal post that the occlusion test reads are turned into RGB."""
         if rgb is None and yuv is None:
             raise ValueError("LandmarkDetector.detect needs the frame: an RGB image or its YUV")
         image, space = (rgb, "rgb") if rgb is not None else (yuv, "yuv")
-        usable = cells is not None and cells.bits == self.colours.bits
+        coded = isinstance(cells, ColourCodes)
+        usable = cells is not None and (coded or cells.bits == self.colours.bits)
         if not usable and space == "yuv":
-            cells, usable = cells_of_yuv(yuv, self.colours.bits), True
+            cells, coded, usable = colour_codes(yuv), True, True
         height, width = image.shape[:2]
         v0, v1 = self._rows(camera, height)
         if v1 <= v0:
             return []
         # Only rows v0:v1 are classified; blobs keep whole-frame coordinates (the band's offset added).
-        if usable:
+        if coded:
+            band = self.colours.classify_cells(ColourCodes(cells.codes[v0:v1]))
+        elif usable:
             band = self.colours.classify_cells(YuvCells(cells.index[v0:v1], cells.bits))
         else:
             band = self.colours.classify(rgb[v0:v1])

@@ -144,3 +144,53 @@ def test_both_kinds_of_table_file_round_trip_and_a_file_of_the_other_kind_is_ref
         ColourTable.load(tmp_path / "marks.npz")
     with pytest.raises(ValueError, match="cannot read landmark colour tables .*ball.npz"):
         LandmarkColours.load(tmp_path / "ball.npz")
+
+
+def _every_colour(slab: int):
+    """The 2^24 8-bit colours as (1024, 1024, 3) uint8 images, 16 slabs of 2^20 (the first channel
+    fastest): every value of every channel meets every value of the others once."""
+    code = np.arange(slab << 20, (slab + 1) << 20, dtype=np.uint32)
+    return np.stack([code & 255, (code >> 8) & 255, code >> 16], axis=-1).astype(np.uint8).reshape(1024, 1024, 3)
+
+
+def test_colour_codes_classify_every_colour_as_the_yuv_cells_do():
+    """The brain's shared conversion (`colour_codes` + a 16-bit lookup) gives, for every one of the
+    2^24 colours, the same ball mask and the same landmark labels as `cells_of_yuv` + the tables'
+    gather: the shipped tables of both camera models, and random tables of 3 and 4 bits."""
+    from perception import colour_table as ct
+    from perception.landmark_colours import default_landmark_colours
+
+    rng = np.random.default_rng(5)
+    tables = [default_table("ers7"), default_table("ideal"),
+              ColourTable(rng.random((8, 8, 8)) < 0.3, 3), ColourTable(rng.random((16, 16, 16)) < 0.3, 4)]
+    marks = [default_landmark_colours("ers7"), default_landmark_colours("ideal")]
+    for slab in range(16):
+        yuv = _every_colour(slab)
+        codes, cells = ct.colour_codes(yuv), ct.cells_of_yuv(yuv, 5)
+        assert codes.codes.dtype == np.uint16 and codes.codes.shape == yuv.shape[:2]
+        for table in tables[:2] + marks:
+            assert np.array_equal(table.classify_cells(codes), table.classify_cells(cells))
+        if slab in (0, 9):  # Fewer bits: the same truncation, checked on two slabs.
+            for table in tables[2:]:
+                assert np.array_equal(table.classify_cells(codes), table.classify_cells(ct.cells_of_yuv(yuv, table.bits)))
+    # A part of a frame (the landmark detector's band of rows) looks up the same.
+    yuv = _every_colour(3)
+    band = ct.ColourCodes(ct.colour_codes(yuv).codes[100:300])
+    assert np.array_equal(marks[0].classify_cells(band), marks[0].classify_cells(ct.cells_of_yuv(yuv[100:300])))
+
+
+def test_the_16_bit_lookup_and_numpys_gather_agree_and_bad_input_is_named():
+    """Where OpenCV cannot look 16-bit images up (before OpenCV 5), numpy's gather gives the same."""
+    from perception import colour_table as ct
+
+    table = default_table("ers7")
+    codes = ct.colour_codes(_every_colour(7))
+    lut = ct.code_lut(table._lut, table.bits)
+    assert lut.shape == (1 << 16,) and lut.dtype == np.uint8
+    assert np.array_equal(ct.lookup_codes(lut, codes), np.take(lut, codes.codes))
+    with pytest.raises(ValueError, match="3 to 5 bits"):
+        ct.code_lut(np.zeros(1 << 18, np.uint8), 6)
+    with pytest.raises(ValueError, match="3 to 5 bits"):
+        ColourTable(np.zeros((64, 64, 64), bool), 6).classify_cells(codes)
+    with pytest.raises(ValueError, match="YUV"):
+        ct.colour_codes(np.zeros((4, 4), np.uint8))
