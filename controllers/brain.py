@@ -97,9 +97,9 @@ class Brain:
         does not move (`controllers.trunk_motion`).
       landmark_scan: under camera localisation with active vision, a lost robot scans the whole
         pan for landmarks (`controllers.head.LandmarkGlance`'s `scan`).
-      landmark_variety_s: under camera localisation with active vision, a robot whose frames showed
-        fewer than two landmarks over this many seconds glances at another (`LandmarkGlance`'s
-        `variety_s`; 0: off).
+      landmark_variety_s: under camera localisation with active vision, a robot whose frames over this
+        many seconds showed landmarks in one direction only (spread less than 45°) glances at one that
+        widens it (`LandmarkGlance`'s `variety_s`; 0: off).
       ball_reanchor: under camera localisation, move the own ball belief with each correction of the
         pose estimate (`perception.ball_filter.BallFilter.reanchor`): the ball stays where the camera
         put it relative to the robot.

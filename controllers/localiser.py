@@ -53,8 +53,9 @@ class SelfLocaliser:
       config: the filter's parameters.
       trunk_motion_test: leave the odometry out while the walking trunk does not move (`TrunkMotion`).
       landmark_scan: a lost robot's glance is a whole-pan scan (`LandmarkGlance`'s `scan`).
-      landmark_variety_s: a robot whose frames showed fewer than two landmarks over this many seconds
-        glances at another (`LandmarkGlance`'s `variety_s`; 0: off).
+      landmark_variety_s: a robot whose frames over this many seconds showed landmarks in one
+        direction only (spread less than 45°) glances at one that widens it (`LandmarkGlance`'s
+        `variety_s`; 0: off).
     """
 
     def __init__(self, team: str, dims: FieldDimensions, camera_model: str = "ers7",

@@ -121,10 +121,10 @@ class MatchConfig:
       landmark_scan: with camera localisation and `active_vision`, a lost robot pans its head over
         the whole reach for landmarks instead of aiming at one (`controllers.head.LandmarkGlance`'s
         `scan`); off by default (docs/localisation.md, "The scan and held robots").
-      landmark_variety_s: with camera localisation and `active_vision`, a robot whose frames showed
-        fewer than two distinct landmarks over the last this many seconds glances at one it has not
-        seen, even when its filter is sure (`controllers.head.LandmarkGlance`'s `variety_s`); 0 (the
-        default) is off (docs/localisation.md, "The second minute (session 10)").
+      landmark_variety_s: with camera localisation and `active_vision`, a robot whose frames over the
+        last this many seconds showed landmarks in one direction only (spread less than 45°) glances at
+        one that widens the spread, even when its filter is sure (`controllers.head.LandmarkGlance`'s
+        `variety_s`); 0 (the default) is off (docs/localisation.md, "The second minute (session 10)").
       ball_reanchor: with camera localisation, a brain moves its own ball belief with each correction
         of its pose estimate, so the ball stays where its camera put it relative to the robot
         (`perception.ball_filter.BallFilter.reanchor`; docs/camera_model.md, "A ball near the robot").

@@ -51,8 +51,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--landmark-scan", action="store_true",
                         help="a lost robot pans its whole reach for landmarks (match.landmark_scan = true)")
     parser.add_argument("--landmark-variety", type=arg_types.non_negative_float, default=None, metavar="S",
-                        help="a robot whose frames showed fewer than two landmarks over S seconds glances at "
-                             "another (match.landmark_variety_s = S; default: the config's)")
+                        help="a robot whose frames over S seconds showed landmarks in one direction only (spread "
+                             "< 45 degrees) glances at one that widens it (match.landmark_variety_s = S; "
+                             "default: the config's)")
     parser.add_argument("--plot", type=arg_types.out_file, metavar="FILE.png", default=None,
                         help="plot robot blue/2's estimate against the truth in the first match")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
