@@ -69,9 +69,10 @@ class SelfLocaliser:
         self.mcl = MonteCarloLocaliser(landmarks, cfg, rng)
         self.odometry = Odometry()
         self.think_dt = think_dt
-        looks = [(*landmarks[lm.name], BEACON_LOOK_Z) for lm in self.detector.map.beacons]
-        looks += [(*landmarks[lm.name], POST_LOOK_Z) for lm in self.detector.map.posts]
-        names = [lm.name for lm in self.detector.map.beacons] + [lm.name for lm in self.detector.map.posts]
+        marks = ([(lm, BEACON_LOOK_Z) for lm in self.detector.map.beacons]
+                 + [(lm, POST_LOOK_Z) for lm in self.detector.map.posts])
+        looks = [(*landmarks[lm.name], z) for lm, z in marks]
+        names = [lm.name for lm, _ in marks]  # In the order of `looks`, by construction.
         self.glancer = LandmarkGlance(looks, scan=landmark_scan, variety_s=landmark_variety_s,
                                       names=names) if active_vision else None
         self.estimate: PoseEstimate = self.mcl.estimate()

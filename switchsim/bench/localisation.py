@@ -148,6 +148,12 @@ def _verdict(ok: bool | None) -> str:
     return "n/a" if ok is None else "met" if ok else "NOT met"
 
 
+def _within(rows: np.ndarray) -> np.ndarray:
+    """Which rows (robot-periods: ..., position error m, heading error rad) are within `WITHIN_M`
+    and `WITHIN_DEG`."""
+    return (rows[:, 2] <= WITHIN_M) & (np.degrees(rows[:, 3]) <= WITHIN_DEG)
+
+
 def run(args: argparse.Namespace) -> int:
     per_match = []
     t0 = time.perf_counter()
@@ -159,16 +165,15 @@ def run(args: argparse.Namespace) -> int:
         e = r["rows"]
         print(f"seed {seed}: {len(e)} robot-periods, median {np.median(e[:, 2]):.3f} m / "
               f"{math.degrees(np.median(e[:, 3])):.1f}°, resets {r['resets']}, glances {r['glances']} "
-              f"({r['variety_glances']} for variety), within {np.mean((e[:, 2] <= WITHIN_M) & (np.degrees(e[:, 3]) <= WITHIN_DEG)):.1%}",
+              f"({r['variety_glances']} for variety), within {_within(e).mean():.1%}",
               flush=True)
     rows = np.concatenate([r["rows"] for r in per_match])
     pos, head = rows[:, 2], np.degrees(rows[:, 3])
-    within = (pos <= WITHIN_M) & (head <= WITHIN_DEG)
+    within = _within(rows)
     med_m = [np.median(r["rows"][:, 2]) for r in per_match]
     med_deg = [math.degrees(np.median(r["rows"][:, 3])) for r in per_match]
     p90_m = [np.percentile(r["rows"][:, 2], 90) for r in per_match]
-    share = [np.mean((r["rows"][:, 2] <= WITHIN_M) & (np.degrees(r["rows"][:, 3]) <= WITHIN_DEG))
-             for r in per_match]
+    share = [_within(r["rows"]).mean() for r in per_match]
     print()
     print(f"Self-localisation, camera perception, 4 robots, {args.matches} × {args.minutes:g} min "
           f"(seeds {args.seed}…{args.seed + args.matches - 1}), active vision "
