@@ -48,7 +48,7 @@ from localisation import odometry as odometry_lib
 from perception.ball_estimate import (BallEstimate, EstimateConfig, camera_in_robot, estimate_ball,
                                       expected_in_view)
 from perception.ball_filter import BallFilter
-from perception.colour_table import CODE_BITS, cells_of_yuv, colour_codes, default_table
+from perception.colour_table import convert_frame, default_table
 from perception.detector import BallDetector
 
 ORACLE_COVARIANCE = 0.05 ** 2  # m² per axis assumed for an oracle percept.
@@ -386,8 +386,7 @@ class Brain:
             return None
         t0, c0 = time.perf_counter(), time.thread_time()
         # An ERS-7 frame is YUV already.
-        bits = self.detector.table.bits
-        cells = colour_codes(frame.yuv) if bits <= CODE_BITS else cells_of_yuv(frame.yuv, bits)
+        cells = convert_frame(frame.yuv, self.detector.table.bits)
         self.frames_converted += 1
         self.convert_cpu += time.thread_time() - c0
         self.detect_seconds += time.perf_counter() - t0  # The ball's stage did this conversion before.

@@ -107,6 +107,14 @@ def colour_codes(yuv: np.ndarray) -> ColourCodes:
     return ColourCodes(packed.view(np.uint16).reshape(yuv.shape[:2]))
 
 
+def convert_frame(yuv: np.ndarray, bits: int) -> "ColourCodes | YuvCells":
+    """A YUV frame converted once, as a brain converts it for a `bits`-bit ball table: `colour_codes`
+    for a table of at most `CODE_BITS` bits, `cells_of_yuv` with those bits otherwise. Every table the
+    brain reads (the ball's, the landmarks') classifies the result; the benchmarks call this too, so they
+    time and score what a brain does."""
+    return colour_codes(yuv) if bits <= CODE_BITS else cells_of_yuv(yuv, bits)
+
+
 def code_lut(dense: np.ndarray, bits: int) -> np.ndarray:
     """A 65 536-entry uint8 lookup over `ColourCodes.codes` from one over the dense cell index
     Y' << 2b | U' << b | V' of a `bits`-bit table (bits <= `CODE_BITS`)."""

@@ -52,7 +52,7 @@ from controllers.walk import HEAD_LOWER, HEAD_UPPER
 from models.ers7 import constants as c
 from perception.ball_estimate import EstimateConfig, camera_in_robot, estimate_ball
 from perception.camera_geometry import DEFAULT_INTRINSICS, camera_frame_from_mujoco
-from perception.colour_table import cells_of_yuv, default_table, yuv_cells
+from perception.colour_table import convert_frame, default_table, yuv_cells
 from perception.detector import BallDetector
 from render.camera_model import CameraModel
 from render.head_cameras import HeadCameras
@@ -218,22 +218,24 @@ def _print_cost(samples: list[np.ndarray], repeats: int, spins: list[np.ndarray]
     trials, in turn). The clock is the process's CPU time (`time.process_time`: every thread of this
     process, OpenCV's workers included; not the time spent waiting for a core), so a shared machine
     inflates it far less than wall time; wall time is printed beside it. The model is timed as a brain
-    gets its frames (`CameraModel.sense`, YUV); then, still and moving, with the detectors' conversion
-    after it (`cells_of_yuv`), beside the same through RGB (`apply` then `yuv_cells`: the round trip
-    the detectors' input took before the model handed over YUV)."""
+    gets its frames (`CameraModel.sense`, YUV); then, still and moving, with the conversion a brain
+    makes after it (`convert_frame`: the 16-bit colour codes both tables read), beside the same
+    through RGB (`apply` then `yuv_cells`: the round trip the detectors' input took before the model
+    handed over YUV)."""
     if not samples:
         return
     camera = CameraModel(np.random.default_rng(0))
+    bits = default_table("ers7").bits  # The ball table's, which decides a brain's conversion.
     f_t = camera.params.focal_px * camera.params.exposure_s  # Pixels of smear per rad/s.
     cases = [(f"{px:g} px", [(0.0, px / f_t, 0.0)]) for px in COST_SMEARS_PX]
     if spins:
         cases.append(("moving", spins))
     paths = {"sense": lambda image, spin: camera.sense(image, spin),
-             "sense + cells_of_yuv": lambda image, spin: cells_of_yuv(camera.sense(image, spin)),
+             "sense + convert_frame": lambda image, spin: convert_frame(camera.sense(image, spin), bits),
              "apply (RGB) + yuv_cells": lambda image, spin: yuv_cells(camera.apply(image, spin))}
     jobs = [(name, "sense") for name, _ in cases]
     for name, _ in (cases[0], cases[-1]):
-        jobs += [(name, "sense + cells_of_yuv"), (name, "apply (RGB) + yuv_cells")]
+        jobs += [(name, "sense + convert_frame"), (name, "apply (RGB) + yuv_cells")]
     spins_of = dict(cases)
     cpu = {job: [] for job in jobs}
     wall = {job: [] for job in jobs}
@@ -333,8 +335,8 @@ def _measure(camera_model: str, motion: str, args, world, index, cameras, cam_na
             blur_px.append(math.hypot(*camera.blur_px(spin)))
             spins.append(np.array(spin))
         t2 = time.perf_counter()
-        if camera is not None:  # As a brain reads its frame: the YUV cells, no RGB in between.
-            cells = cells_of_yuv(image, detector.table.bits)
+        if camera is not None:  # As a brain reads its frame: converted once, no RGB in between.
+            cells = convert_frame(image, detector.table.bits)
         det = detector.detect(None if cells is not None else image, cells)
         t3 = time.perf_counter()
         render_s += t1 - t0

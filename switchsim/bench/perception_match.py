@@ -31,7 +31,7 @@ from arena.dimensions import BALL_RADIUS
 from controllers.observation import CameraFrame
 from models.ers7 import constants as c
 from perception.camera_geometry import DEFAULT_INTRINSICS, camera_frame_from_mujoco
-from perception.colour_table import cells_of_yuv
+from perception.colour_table import convert_frame
 
 IN_VIEW, OUT_OF_VIEW, OTHER = "in view", "out of view", "other"
 NEAR_M = 2.0  # Metres: issue 15's detection target is within 2 m.
@@ -168,8 +168,8 @@ def score(camera_model: str, seed: int, seconds: float, detector, progress: bool
     r = dict(frames=0, in_view=0, in_view_hit=0, near_in_view=0, near_hit=0, out_of_view=0, false_pos=0,
              detections=0, misplaced=0, lens=0, lens_hit=0)
     for f in match_frames(camera_model, seed, seconds, progress=progress):
-        # As a brain reads it: the frame's YUV cells (an ERS-7 frame is YUV already, a render converted).
-        found = detector.detect(None, cells_of_yuv(f.frame.yuv, detector.table.bits)) \
+        # As a brain reads it: the frame converted once (an ERS-7 frame is YUV already, a render converted).
+        found = detector.detect(None, convert_frame(f.frame.yuv, detector.table.bits)) \
             if detector.table is not None else detector.detect(f.frame.image)
         r["frames"] += 1
         r["detections"] += found is not None

@@ -194,3 +194,18 @@ def test_the_16_bit_lookup_and_numpys_gather_agree_and_bad_input_is_named():
         ColourTable(np.zeros((64, 64, 64), bool), 6).classify_cells(codes)
     with pytest.raises(ValueError, match="YUV"):
         ct.colour_codes(np.zeros((4, 4), np.uint8))
+
+
+def test_convert_frame_picks_the_brains_conversion_by_the_tables_bits():
+    """`convert_frame` (what a brain and the benchmarks call) gives colour codes for tables of at most
+    `CODE_BITS` bits and YUV cells of the table's own bits above, and both classify as the table's
+    own path does."""
+    from perception import colour_table as ct
+
+    yuv = np.random.default_rng(2).integers(0, 256, (40, 52, 3), dtype=np.uint8)
+    assert isinstance(ct.convert_frame(yuv, ct.CODE_BITS), ct.ColourCodes)
+    wide = ct.convert_frame(yuv, 6)
+    assert isinstance(wide, ct.YuvCells) and wide.bits == 6
+    table = default_table("ers7")
+    assert np.array_equal(table.classify_cells(ct.convert_frame(yuv, table.bits)),
+                          table.classify_cells(ct.cells_of_yuv(yuv, table.bits)))
