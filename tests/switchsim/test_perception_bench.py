@@ -25,7 +25,7 @@ def test_moving_trials_blur_the_same_placements_and_print_every_verdict(capsys):
     assert "smear p50" in moving[0] and "smear" not in still[0]  # Only the moving trials blur.
     assert "camera model alone (ers7, sense), CPU (process_time) ms a frame" in out and "wall ms a frame" in out
     # Still and moving, the model with the detectors' conversion, from its YUV and through RGB.
-    assert out.count("sense + cells_of_yuv") == 2 and out.count("apply (RGB) + yuv_cells") == 2
+    assert out.count("sense + convert_frame") == 2 and out.count("apply (RGB) + yuv_cells") == 2
     assert "[cost ers7] camera model, CPU ms a frame: still" in out and "moving" in out
     for model in ("ideal", "ers7"):  # The match frames' row, each camera model's own match.
         line = next(line for line in out.splitlines() if line.startswith(f"[match {model}] "))
