@@ -149,6 +149,11 @@ class SelfLocaliser:
         self.seconds += time.perf_counter() - t0
         return est.std_xy, est.std_theta
 
+    @property
+    def last_frame_t(self) -> float | None:
+        """Capture time of the last frame searched for landmarks (`last_percepts` are its), None before one."""
+        return self._camera[0].t if self._camera is not None else None
+
     def camera_for(self, frame):
         """The head camera's pose (robot frame) at `frame`'s capture if this period's landmarks were
         sought in it, else None: the ball's stage reuses it rather than compute it again."""

@@ -106,6 +106,12 @@ class LandmarkConfig:
         rest of the frame is not classified (when the head looks down at the ball, most of it).
       occluder_share: a goal post whose outside neighbour columns are at least this share
         robot-white is hidden behind a robot: not reported.
+      base_skip_px, base_rows_px, base_white_share: a goal-coloured blob whose rows from
+        `base_skip_px` below its bottom on (at least `base_rows_px` of them, half its height if more;
+        its middle three fifths of columns) are at least `base_white_share` white stands on a
+        beacon's white base: a beacon's band, no goal.
+      goal_fill: least share of its bounding box a goal's blob fills (a goal is solid faces; a thin
+        curve of goal-like pixels, such as the rim of the orange ball, is not).
     """
 
     min_pixels: int = 4
@@ -124,13 +130,17 @@ class LandmarkConfig:
     max_elevation: float = math.radians(35.0)
     elevation_margin: float = math.radians(8.0)
     occluder_share: float = 0.3
+    base_skip_px: int = 2
+    base_rows_px: int = 3
+    base_white_share: float = 0.8
+    goal_fill: float = 0.3
 
     def __post_init__(self):
-        for name in ("min_pixels", "min_goal_pixels", "max_gap_px"):
+        for name in ("min_pixels", "min_goal_pixels", "max_gap_px", "base_skip_px", "base_rows_px"):
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= 0):
                 raise ValueError(f"LandmarkConfig.{name} must be an int >= 0, got {value!r}")
-        for name in ("min_overlap", "band_ratio", "post_ratio"):
+        for name in ("min_overlap", "band_ratio", "post_ratio", "base_white_share", "goal_fill"):
             value = getattr(self, name)
             if not (0.0 <= value <= 1.0):
                 raise ValueError(f"LandmarkConfig.{name} must be in [0, 1], got {value!r}")
@@ -238,7 +248,7 @@ class LandmarkDetector:
         for label in (SKY_BLUE, YELLOW):
             rest = [b for b in coloured if b.label == label and (b.label, b.index) not in used]
             if rest:
-                out.extend(self._goal(rest, components[label], camera, width, height, image, space))
+                out.extend(self._goal(rest, components[label], camera, width, height, image, space, pinks))
         return out
 
     def _rows(self, camera: Pose, height: int) -> tuple[int, int]:
@@ -375,18 +385,41 @@ class LandmarkDetector:
         if hi <= lo:
             return False
         rows = slice(top, max(top + 1, top + int(0.6 * (bottom - top + 1))))
-        patch = image[rows, lo:hi]
+        return self._white_share(image, space, rows, slice(lo, hi)) >= self.config.occluder_share
+
+    def _beacon_part(self, b: _Blob, pinks: list[_Blob], image: np.ndarray, space: str) -> bool:
+        """Whether goal-coloured blob `b` is a beacon's band: a pink blob stacked on it (sharing
+        columns, within `max_gap_px` rows above or below), or the rows just below it, in its middle
+        columns, mostly white (a beacon's base; a goal's foot meets the carpet, its white goal line
+        a row or two deep at most)."""
+        c = self.config
+        for p in pinks:
+            overlap = min(p.x + p.w, b.x + b.w) - max(p.x, b.x)
+            gap = max(b.y - (p.y + p.h), p.y - (b.y + b.h))
+            if overlap >= c.min_overlap * min(p.w, b.w) and gap <= c.max_gap_px:
+                return True
+        top = b.y + b.h + c.base_skip_px  # Past the blurred edge and a goal line's rows.
+        rows = min(image.shape[0], top + max(c.base_rows_px, b.h // 2)) - top
+        lo, hi = b.x + b.w // 5, b.x + b.w - b.w // 5
+        if rows < c.base_rows_px or hi <= lo:
+            return False
+        return self._white_share(image, space, slice(top, top + rows), slice(lo, hi)) >= c.base_white_share
+
+    def _white_share(self, image: np.ndarray, space: str, rows: slice, columns: slice) -> float:
+        """The share of robot- or beacon-white pixels in image[rows, columns] (`image` in `space`, "rgb" or
+        "yuv"; the test reads RGB): every channel above 150 and within 45 of each other."""
+        patch = image[rows, columns]
         if space == "yuv":  # The same pixels as the whole frame's conversion would give: it is per pixel.
             patch = cv2.cvtColor(np.ascontiguousarray(patch), cv2.COLOR_YUV2RGB)
-        # White: every channel above 150 and within 45 of each other. The patch is a few dozen
-        # pixels, which plain Python counts faster than numpy's reductions over the channel axis.
+        # The patch is a few dozen pixels, which plain Python counts faster than numpy's reductions
+        # over the channel axis.
         pixels = patch.reshape(-1, 3).tolist()
         white = 0
         for r, g, b in pixels:
             low = min(r, g, b)
             if low > 150 and max(r, g, b) - low < 45:
                 white += 1
-        return white / len(pixels) >= self.config.occluder_share
+        return white / max(len(pixels), 1)
 
     def _sigma_distance(self, distance: float, extent_px: float, rel: float) -> float:
         quantisation = distance * math.sqrt(2.0) * self.config.edge_px / max(extent_px, 1.0)
@@ -418,7 +451,7 @@ class LandmarkDetector:
                                float((v_top + v_bottom) / 2), cut_side or cut_vertical)
 
     def _goal(self, blobs: list[_Blob], component, camera: Pose, width: int, height: int,
-              image: np.ndarray, space: str) -> list[LandmarkPercept]:
+              image: np.ndarray, space: str, pinks: list[_Blob]) -> list[LandmarkPercept]:
         c = self.config
         blobs = [b for b in blobs if b.pixels >= c.min_goal_pixels]
         if not blobs:
@@ -426,11 +459,17 @@ class LandmarkDetector:
         comp, cx0, cy0 = component
         label = blobs[0].label
         defender = _GOAL_OF_LABEL[label]
-        # A goal stands on the carpet: its lowest row looks below the horizon.
+        # A goal stands on the carpet: its lowest row looks below the horizon. A beacon's band of the
+        # goal's colour left unpaired (its pink out of the picture, or too small) can look below the
+        # horizon too when the camera is near it and below its top: it is told apart by what is next
+        # to it, a pink band above or below or the beacon's white base below.
         keep = []
         for b in blobs:
+            if b.pixels < c.goal_fill * b.w * b.h:
+                continue  # A thin curve, not a goal's solid face: the ball's rim in a mixed colour, say.
             ray = self._ray(camera, b.x + (b.w - 1) / 2, b.y + b.h - 0.5)
-            if ray[2] / max(math.hypot(ray[0], ray[1]), 1e-9) < -math.tan(c.horizon_margin):
+            if (ray[2] / max(math.hypot(ray[0], ray[1]), 1e-9) < -math.tan(c.horizon_margin)
+                    and not self._beacon_part(b, pinks, image, space)):
                 keep.append(b)
         if not keep:
             return []

@@ -34,6 +34,8 @@ import time
 import numpy as np
 
 from switchsim import arg_types
+from switchsim.bench import localisation_percepts
+from switchsim.bench.localisation_percepts import PerceptCheck
 
 TARGETS = {"median_m": 0.15, "median_deg": 8.0, "p90_m": 0.4, "within": 0.85, "recovery_s": 5.0, "cost_ms": 1.5}
 WITHIN_M, WITHIN_DEG = 0.3, 15.0
@@ -81,10 +83,12 @@ def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool
     moves = []  # [t, robot, announced, recovered_at or None]
     plot = []  # (t, true x, y, est x, y) of blue/2
     state = {"next": kidnap_every, "k": 0}
+    percepts = PerceptCheck(m.dims)
     field_players = [i for i, r in enumerate(m.robots) if r.slot.player != 1]
 
     def on_tick(match):
         t = match.data.time
+        percepts.tick(match)
         for i, r in enumerate(match.robots):
             a = match.team.actions[i]
             if a is None or a.pose is None or match.referee.is_penalised(i, t):
@@ -107,6 +111,7 @@ def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool
                 if mv[1] == i and mv[3] is None:
                     mv[3] = math.nan
             match.place_robot(i, x, y, heading, announced=announced)
+            percepts.moved(i)
             moves.append([t, i, announced, None])
             state["next"] += kidnap_every
             state["k"] += 1
@@ -130,7 +135,8 @@ def play_one(seed: int, minutes: float, kidnap_every: float, active_vision: bool
     return {"rows": np.array(rows).reshape(-1, 4), "recoveries": recov, "plot": np.array(plot).reshape(-1, 5),
             "loc_ms": 1000 * loc_cpu / max(loc_frames, 1), "loc_wall_ms": 1000 * loc_s / max(loc_frames, 1),
             "convert_ms": 1000 * convert_cpu / max(ball_frames, 1), "ball_ms": 1000 * ball_cpu / max(ball_frames, 1),
-            "resets": resets, "glances": glances, "variety_glances": variety}
+            "resets": resets, "glances": glances, "variety_glances": variety,
+            "percepts": percepts.array()}
 
 
 def _ci(values) -> str:
@@ -204,6 +210,8 @@ def run(args: argparse.Namespace) -> int:
           f"+ the frame's YUV conversion (shared with the ball) {_ci(convert_ms)} ms = {_ci(total_ms)} ms; "
           f"ball detector in the same run {_ci(ball_ms)} ms; landmarks + filter wall "
           f"{_ci([r['loc_wall_ms'] for r in per_match])} ms")
+    for line in localisation_percepts.lines(np.concatenate([r["percepts"] for r in per_match])):
+        print(line)
     print()
     placed = recovery[True]
     targets = [
