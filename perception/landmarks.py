@@ -106,10 +106,9 @@ class LandmarkConfig:
         rest of the frame is not classified (when the head looks down at the ball, most of it).
       occluder_share: a goal post whose outside neighbour columns are at least this share
         robot-white is hidden behind a robot: not reported.
-      base_skip_px, base_rows_px, base_white_share: a goal-coloured blob whose rows from
-        `base_skip_px` below its bottom on (at least `base_rows_px` of them, half its height if more;
-        its middle three fifths of columns) are at least `base_white_share` white stands on a
-        beacon's white base: a beacon's band, no goal.
+      base_skip_px, base_rows_px, base_white_share: a goal-coloured blob whose `base_rows_px` rows
+        from `base_skip_px` below its bottom on (in its middle three fifths of columns) are at least
+        `base_white_share` white stands on a beacon's white base: a beacon's band, no goal.
       goal_fill: least share of its bounding box a goal's blob fills (a goal is solid faces; a thin
         curve of goal-like pixels, such as the rim of the orange ball, is not).
     """
@@ -399,11 +398,13 @@ class LandmarkDetector:
             if overlap >= c.min_overlap * min(p.w, b.w) and gap <= c.max_gap_px:
                 return True
         top = b.y + b.h + c.base_skip_px  # Past the blurred edge and a goal line's rows.
-        rows = min(image.shape[0], top + max(c.base_rows_px, b.h // 2)) - top
         lo, hi = b.x + b.w // 5, b.x + b.w - b.w // 5
-        if rows < c.base_rows_px or hi <= lo:
+        if top + c.base_rows_px > image.shape[0] or hi <= lo:
             return False
-        return self._white_share(image, space, slice(top, top + rows), slice(lo, hi)) >= c.base_white_share
+        # At most 16 columns of the middle three fifths: a base is one colour across, and the test
+        # reads each pixel in Python (a goal's blob is up to the picture's width).
+        columns = slice(lo, hi, max(1, (hi - lo) // 16))
+        return self._white_share(image, space, slice(top, top + c.base_rows_px), columns) >= c.base_white_share
 
     def _white_share(self, image: np.ndarray, space: str, rows: slice, columns: slice) -> float:
         """The share of robot- or beacon-white pixels in image[rows, columns] (`image` in `space`, "rgb" or

@@ -172,3 +172,68 @@ def test_row_band_shortcut_gives_the_same_rows_as_every_row():
         assert rows == detector._rows_all(camera, t)
         whole += rows == (0, height)
     assert 300 < whole < 2900  # Both kinds of answer were exercised.
+
+
+def _goal_colour_yuv(field, goal_x: float) -> np.ndarray:
+    """The median YUV of the goal-coloured pixels of a rendered frame of the goal at `goal_x`: the
+    colour the painted shapes below are drawn in."""
+    from perception.landmark_colours import SKY_BLUE, YELLOW
+
+    yuv, _, _ = _shoot(field, (goal_x * 0.5, 0.0, 0.0 if goal_x > 0 else math.pi), (goal_x, 0.0, 0.15),
+                       CameraModel(np.random.default_rng(6)), yuv=True)
+    labels = default_landmark_colours().classify(yuv_to_rgb(yuv))
+    mask = labels == (YELLOW if goal_x > 0 else SKY_BLUE)
+    assert mask.sum() > 100
+    return np.median(yuv[mask], axis=0).astype(np.uint8)
+
+
+def _carpet_frame(field):
+    """A frame of bare carpet, the head looking down ahead, and its camera pose."""
+    yuv, camera, _ = _shoot(field, (0.0, -1.0, -math.pi / 2), (0.0, -1.6, 0.0),
+                            CameraModel(np.random.default_rng(7)), yuv=True)
+    assert LandmarkDetector().detect(None, camera, yuv=yuv) == []
+    return yuv, camera
+
+
+def test_a_thin_curve_of_goal_colour_is_no_goal(field):
+    """The rim of the orange ball close up can take a goal's colour in a line a pixel thick (seen in
+    matches, docs/localisation.md "Landmark misreads"): it must not be read as a goal's posts."""
+    colour = _goal_colour_yuv(field, 2.7)
+    yuv, camera = _carpet_frame(field)
+    cv2 = pytest.importorskip("cv2")
+    painted = yuv.copy()
+    cv2.ellipse(painted, (104, 150), (70, 40), 0, 180, 360, tuple(int(c) for c in colour), 1)
+    assert LandmarkDetector().detect(None, camera, yuv=painted) == []
+    # The same colour as a solid face below the horizon is a goal: what the first test keeps.
+    solid = yuv.copy()
+    solid[110:140, 60:150] = colour
+    assert [p.name.split("_")[0] for p in LandmarkDetector().detect(None, camera, yuv=solid)] == ["goal"] * 2
+
+
+@pytest.mark.parametrize("below", ["white", "pink"])
+def test_a_beacons_band_without_its_partner_is_no_goal(field, below):
+    """A beacon's goal-coloured band close up, its pink band out of the picture's top (or paired with
+    nothing), stands on the beacon's white base (or next to a pink band): not a goal's post."""
+    colour = _goal_colour_yuv(field, 2.7)
+    yuv, camera = _carpet_frame(field)
+    painted = yuv.copy()
+    painted[60:100, 80:110] = colour  # Below the horizon (the head looks down): a goal's place.
+    found = LandmarkDetector().detect(None, camera, yuv=painted)
+    assert [p.name.split("_")[0] for p in found] == ["goal"] * 2  # Alone on the carpet it is a goal.
+    if below == "white":
+        painted[100:160, 80:110] = (235, 128, 128)  # The base: white (YUV).
+    else:
+        pink = np.median(_pink_yuv(field), axis=0).astype(np.uint8)
+        painted[100:104, 90:100] = pink  # A pink blob stacked on it, too narrow to pair as a beacon.
+    assert LandmarkDetector().detect(None, camera, yuv=painted) == [], below
+
+
+def _pink_yuv(field) -> np.ndarray:
+    from perception.landmark_colours import PINK
+
+    beacon = LMAP.beacons[0]
+    yuv, _, _ = _shoot(field, (beacon.x * 0.6, 0.0, math.atan2(beacon.y, beacon.x * 0.4)),
+                       (beacon.x, beacon.y, 0.3), CameraModel(np.random.default_rng(8)), yuv=True)
+    labels = default_landmark_colours().classify(yuv_to_rgb(yuv))
+    assert (labels == PINK).sum() > 20
+    return yuv[labels == PINK]
