@@ -165,6 +165,16 @@ class CoordinationConfig:
             after its own claim went out a robot waits for a claimant's messages to show it heard.
         claim_deaf_s: seconds: the holder of the older claim defers to a younger claim still made this
             long after the grace: the younger claimant does not hear it (two rounds at 5 Hz).
+        relay_rows: (an option beyond the paper, off by default) relayed rows, or gossip: each
+            message carries, besides the sender's own row, the latest row it holds of each active
+            teammate, with that row's sender and original send time (`coordination.messages`, the
+            relay block; 229 bytes in a team of four against 63). A receiver keeps, per teammate,
+            the newest row by original send time, heard directly or relayed; a relayed row counts
+            as heard when a direct copy would have arrived (its send time plus the running delay
+            estimate), so relaying never keeps a silent robot in the allocation longer than
+            `teammate_timeout`. Relayed striker claims count for `striker_claim` as heard ones.
+            Bursts of loss strike one link (sender → receiver) at a time, so a robot deaf to
+            teammate A mostly still hears B, who heard A (docs/coordination.md, "Seventh round").
         supersede_range: metres (0 = off): a robot's own ball belief that it has not
             confirmed for `supersede_after` gives way to a teammate's sighting made after
             its own last one, farther than `fusion_gate` from it, by a teammate at most
@@ -241,6 +251,7 @@ class CoordinationConfig:
     striker_claim: bool = True
     claim_grace_s: float = 0.05
     claim_deaf_s: float = 0.4
+    relay_rows: bool = False
     supersede_range: float = 1.0
     supersede_after: float = 0.2
     near_hold_m: float = 0.0
@@ -264,8 +275,8 @@ class CoordinationConfig:
             raise ValueError(f"{owner}.decide_on: unknown value {self.decide_on!r}; "
                              f"valid values: {', '.join(DECIDE_ON)}")
         for name in ("team_ball_distance", "own_role_as_sent", "age_heard_rows", "own_row_delayed",
-                     "confirm_given_up", "striker_claim", "centring_tracker", "search_glances", "gaze_give_up",
-                     "glance_on_arrival", "gaze_in_reach", "search_restart"):
+                     "confirm_given_up", "striker_claim", "relay_rows", "centring_tracker", "search_glances",
+                     "gaze_give_up", "glance_on_arrival", "gaze_in_reach", "search_restart"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{owner}.{name} must be true or false, got {getattr(self, name)!r}")
         for name in ("w_distance", "w_angle", "rec", "supporter_side_deadband", "striker_hold_bonus", "confirm_s",

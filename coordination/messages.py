@@ -26,6 +26,35 @@ utilities but not as a fresh sighting in their shared ball (no echoes).
 Version 3 added the pose's uncertainty (self-localisation, `localisation/`):
 the standard deviations of the sender's position and heading estimate.
 
+**Relayed rows** (`[coordination] relay_rows`, docs/coordination.md, "Seventh
+round"): with flags bit 1 set, the fixed part is followed by a relay block, and
+the CRC-32 comes after it and covers everything before it:
+
+    59     1     n, the number of relayed rows (1..MAX_RELAYED)
+    60     55·n  rows, each the fields of a teammate's latest message as the
+                 sender holds it: sender (uint8), role (uint8), flags (uint8,
+                 bit 0 only), sequence (uint32), send time (float64, the row's
+                 original one), pose x, y, heading, ball x, y, ball age,
+                 confidence, distance, position std, heading std (float32)
+    60+55n 4     CRC-32 of bytes 0..59+55n
+
+A relayed row holds exactly the bits its sender broadcast (floats already
+float32, the send time float64), so a robot that holds it by relay holds the
+same row as one that heard it directly, and the two compute the same matrix.
+A message with three relayed rows (a team of four) is 229 bytes; at most
+`MAX_RELAYED` rows keep any message within 508 bytes, the UDP payload that a
+576-byte IP datagram always carries (576 less 60 bytes of IP and 8 of UDP
+header: the SPL standard message's bound of 2015-2018; the ERS-7 league's UDP
+over 802.11b set none of its own). Without the bit a message is the 63 bytes
+above, byte for byte.
+
+A relayed row that is malformed (a field out of range, the relaying sender's
+own number, a sender twice, a send time after the relaying message's) is
+dropped on its own and counted in `CoordinationMessage.relay_dropped` (the
+radio adds them to `RadioCounters.dropped_relayed`); the rest of the message
+stands. A damaged block in flight fails the outer CRC: the whole copy is
+dropped as corrupt.
+
 `decode` never raises anything but a `MessageError` (a ValueError) on bad
 input: `TruncatedMessageError` (too short), `CorruptMessageError` (bad magic,
 CRC or field), `VersionMismatchError` (intact but another version),
@@ -49,6 +78,13 @@ _BODY = struct.Struct("<2sBBBBBIdffffffffff")  # Everything the CRC covers.
 _CRC = struct.Struct("<I")
 SIZE = _BODY.size + _CRC.size  # Bytes of one version-3 message.
 FLAG_TEAM_BALL = 0x01  # The ball fields are the sender's team ball (its global model), not its own sighting.
+FLAG_RELAYED = 0x02  # A relay block (teammates' rows) follows the fixed part.
+_ROW = struct.Struct("<BBBIdffffffffff")  # One relayed row: sender, role, flags, seq, send time, 10 floats.
+ROW_SIZE = _ROW.size  # 55 bytes.
+# Rows one message relays at most: 64 + 55 * 8 = 504 bytes, within the 508-byte UDP payload a
+# 576-byte IP datagram always carries (see the module docstring).
+MAX_RELAYED = 8
+_FLAGS_OFFSET = 6  # Where the flags byte lies (see the layout above).
 _MIN_HEADER = 3  # Magic + version: enough to tell a foreign protocol or version from a short message.
 _TEAM_INDEX = {name: k for k, name in enumerate(TEAMS)}
 _SEQ_MOD = 1 << 32
@@ -98,6 +134,11 @@ class CoordinationMessage:
             its utilities, not for fusing into the receiver's shared ball.
         pose_std: standard deviation of the sender's position estimate, m (0: not given).
         heading_std: standard deviation of its heading estimate, rad (0: not given).
+        relayed: teammates' latest messages as the sender holds them (`relay_rows`), each
+            with its own sender and original send time, without relayed rows of their own;
+            at most `MAX_RELAYED`, by sender number.
+        relay_dropped: relayed rows `decode` dropped from this copy as malformed (not part
+            of the message's value: it is what the receiver found, not what was sent).
     """
 
     team: str
@@ -113,6 +154,8 @@ class CoordinationMessage:
     team_ball: bool = False
     pose_std: float = 0.0
     heading_std: float = 0.0
+    relayed: tuple["CoordinationMessage", ...] = ()
+    relay_dropped: int = dataclasses.field(default=0, compare=False)
 
     def __post_init__(self) -> None:
         if self.team not in _TEAM_INDEX:
@@ -145,20 +188,57 @@ class CoordinationMessage:
                              f"got {self.pose_std!r}, {self.heading_std!r}")
         if self.role is not None and not isinstance(self.role, Role):
             raise ValueError(f"CoordinationMessage.role must be a Role or None, got {self.role!r}")
+        if not isinstance(self.relayed, tuple) or len(self.relayed) > MAX_RELAYED:
+            raise ValueError(f"CoordinationMessage.relayed must be a tuple of at most {MAX_RELAYED} messages, "
+                             f"got {self.relayed!r}")
+        seen = set()
+        for row in self.relayed:
+            problem = _relayed_problem(self, row, seen)
+            if problem:
+                raise ValueError(f"CoordinationMessage.relayed: {problem}")
+            seen.add(row.sender)
+
+
+def _relayed_problem(outer: CoordinationMessage, row: object, seen: set[int]) -> str | None:
+    """Why `row` cannot be relayed in `outer` (None if it can): not a plain message of
+    another teammate, relayed twice, or sent after `outer`."""
+    if not isinstance(row, CoordinationMessage):
+        return f"a row must be a CoordinationMessage, got {type(row).__name__}"
+    if row.relayed:
+        return f"row of player {row.sender} carries relayed rows of its own"
+    if row.team != outer.team:
+        return f"row of team {row.team!r} in a message of team {outer.team!r}"
+    if row.sender == outer.sender:
+        return f"row of the relaying sender {row.sender} itself"
+    if row.sender in seen:
+        return f"player {row.sender} relayed twice"
+    if row.send_time > outer.send_time:
+        return f"row of player {row.sender} sent at {row.send_time!r}, after its relaying message ({outer.send_time!r})"
+    return None
 
 
 def encode(message: CoordinationMessage) -> bytes:
     """The message as bytes on the wire (floats are rounded to float32)."""
     ball = message.ball if message.ball is not None else (0.0, 0.0)
+    flags = (FLAG_TEAM_BALL if message.team_ball else 0) | (FLAG_RELAYED if message.relayed else 0)
     try:
         body = _BODY.pack(MAGIC, VERSION, _TEAM_INDEX[message.team], message.sender,
                           0 if message.role is None else int(message.role),
-                          FLAG_TEAM_BALL if message.team_ball else 0, message.seq, message.send_time,
+                          flags, message.seq, message.send_time,
                           *message.pose, *ball, message.ball_age, message.ball_confidence, message.ball_distance,
                           message.pose_std, message.heading_std)
+        if message.relayed:
+            body += bytes([len(message.relayed)]) + b"".join(_pack_row(r) for r in message.relayed)
     except (struct.error, OverflowError) as exc:  # A float beyond float32's range.
         raise ValueError(f"cannot encode {message!r}: {exc}") from None
     return body + _CRC.pack(zlib.crc32(body))
+
+
+def _pack_row(row: CoordinationMessage) -> bytes:
+    ball = row.ball if row.ball is not None else (0.0, 0.0)
+    return _ROW.pack(row.sender, 0 if row.role is None else int(row.role), FLAG_TEAM_BALL if row.team_ball else 0,
+                     row.seq, row.send_time, *row.pose, *ball, row.ball_age, row.ball_confidence, row.ball_distance,
+                     row.pose_std, row.heading_std)
 
 
 def _crc_ok(data: bytes) -> bool:
@@ -188,8 +268,14 @@ def decode(data: bytes, expected_team: str | None = None) -> CoordinationMessage
         raise VersionMismatchError(f"wire-format version {version}, expected {VERSION}")
     if len(data) < SIZE:
         raise TruncatedMessageError(f"{len(data)} bytes, a version-{VERSION} message has {SIZE}")
-    if len(data) > SIZE:
-        raise CorruptMessageError(f"{len(data)} bytes, a version-{VERSION} message has {SIZE}")
+    relaying = bool(data[_FLAGS_OFFSET] & FLAG_RELAYED)
+    n = data[_BODY.size] if relaying else 0
+    size = SIZE + 1 + n * ROW_SIZE if relaying else SIZE
+    if len(data) < size:
+        raise TruncatedMessageError(f"{len(data)} bytes, a version-{VERSION} message with {n} relayed rows "
+                                    f"has {size}")
+    if len(data) > size:
+        raise CorruptMessageError(f"{len(data)} bytes, a version-{VERSION} message has {size}")
     if not _crc_ok(data):
         raise CorruptMessageError("bad checksum")
     (_, _, team_index, sender, role_code, flags, seq, send_time, x, y, heading, bx, by, ball_age, confidence,
@@ -198,18 +284,49 @@ def decode(data: bytes, expected_team: str | None = None) -> CoordinationMessage
         raise CorruptMessageError(f"bad team index {team_index}")
     if role_code != 0 and role_code not in Role._value2member_map_:
         raise CorruptMessageError(f"bad role code {role_code}")
-    if flags & ~FLAG_TEAM_BALL:
+    if flags & ~(FLAG_TEAM_BALL | FLAG_RELAYED):
         raise CorruptMessageError(f"bad flags {flags:#04x}")
-    has_ball = ball_age != math.inf
+    if relaying and not 1 <= n <= MAX_RELAYED:
+        raise CorruptMessageError(f"bad relayed row count {n} (1..{MAX_RELAYED})")
     try:
-        message = CoordinationMessage(
-                team=TEAMS[team_index], sender=sender, seq=seq, send_time=send_time, pose=(x, y, heading),
-                ball=(bx, by) if has_ball else None, ball_age=ball_age, ball_confidence=confidence,
-                ball_distance=ball_distance, role=Role(role_code) if role_code else None,
-                team_ball=bool(flags & FLAG_TEAM_BALL) and has_ball, pose_std=pose_std,
-                heading_std=heading_std)
+        message = _message(TEAMS[team_index], sender, role_code, flags & FLAG_TEAM_BALL, seq, send_time,
+                           (x, y, heading, bx, by, ball_age, confidence, ball_distance, pose_std, heading_std))
     except ValueError as exc:
         raise CorruptMessageError(f"bad field: {exc}") from None
     if expected_team is not None and message.team != expected_team:
         raise ForeignTeamError(f"message from team {message.team!r}, receiver is on {expected_team!r}")
+    if relaying:
+        rows, seen = [], set()
+        for k in range(n):
+            row = _unpack_row(message, data, _BODY.size + 1 + k * ROW_SIZE)
+            if row is None or _relayed_problem(message, row, seen) is not None:
+                continue  # Malformed: dropped on its own, counted below.
+            seen.add(row.sender)
+            rows.append(row)
+        message = dataclasses.replace(message, relayed=tuple(rows), relay_dropped=n - len(rows))
     return message
+
+
+def _message(team: str, sender: int, role_code: int, team_ball: int, seq: int, send_time: float,
+             floats: tuple[float, ...]) -> CoordinationMessage:
+    """A message from its decoded fields; ValueError if a field is bad."""
+    x, y, heading, bx, by, ball_age, confidence, ball_distance, pose_std, heading_std = floats
+    if role_code != 0 and role_code not in Role._value2member_map_:
+        raise ValueError(f"bad role code {role_code}")
+    has_ball = ball_age != math.inf
+    return CoordinationMessage(
+            team=team, sender=sender, seq=seq, send_time=send_time, pose=(x, y, heading),
+            ball=(bx, by) if has_ball else None, ball_age=ball_age, ball_confidence=confidence,
+            ball_distance=ball_distance, role=Role(role_code) if role_code else None,
+            team_ball=bool(team_ball) and has_ball, pose_std=pose_std, heading_std=heading_std)
+
+
+def _unpack_row(outer: CoordinationMessage, data: bytes, offset: int) -> CoordinationMessage | None:
+    """The relayed row at `offset`, or None when a field is bad."""
+    sender, role_code, flags, seq, send_time, *floats = _ROW.unpack_from(data, offset)
+    if flags & ~FLAG_TEAM_BALL:
+        return None
+    try:
+        return _message(outer.team, sender, role_code, flags & FLAG_TEAM_BALL, seq, send_time, tuple(floats))
+    except ValueError:
+        return None

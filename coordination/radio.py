@@ -9,7 +9,8 @@ copy, independently per receiver:
   overtake one another), with one byte flipped with probability `corruption`.
 
 `receive` hands a robot the copies due by `now`, decoded; a corrupt, truncated,
-foreign-team or wrong-version copy is dropped and counted, never raised.
+foreign-team or wrong-version copy is dropped and counted, never raised, and so
+is a malformed relayed row inside an otherwise good copy (`dropped_relayed`).
 All randomness comes from the numpy Generator given to the constructor, in a
 fixed order (receivers by player number), so the same calls with the same seed
 give the same deliveries.
@@ -46,6 +47,9 @@ class RadioCounters:
         dropped_left: copies dropped because their receiver left the radio (a
             killed robot) before they arrived.
         in_flight: copies on the air when the counters were read.
+        relayed: teammates' rows delivered inside delivered copies (`relay_rows`).
+        dropped_relayed: relayed rows dropped as malformed from copies otherwise delivered
+            (`CoordinationMessage.relay_dropped`).
 
     Every copy is accounted for once: copies = lost + delivered +
     dropped_corrupt + dropped_foreign + dropped_version + dropped_left +
@@ -62,6 +66,8 @@ class RadioCounters:
     dropped_version: int = 0
     dropped_left: int = 0
     in_flight: int = 0
+    relayed: int = 0
+    dropped_relayed: int = 0
 
     @property
     def loss_rate(self) -> float:
@@ -72,8 +78,13 @@ class RadioCounters:
         return RadioCounters(*(getattr(self, f.name) + getattr(other, f.name) for f in dataclasses.fields(self)))
 
     def as_dict(self) -> dict[str, int]:
-        """The counters as a plain dict (for summary.json)."""
-        return dataclasses.asdict(self)
+        """The counters as a plain dict (for summary.json). The two relay counters are left out
+        while both are 0 (no relayed rows on this channel), so that a match without
+        `relay_rows` writes the summary it wrote before the option existed."""
+        out = dataclasses.asdict(self)
+        if not (self.relayed or self.dropped_relayed):
+            del out["relayed"], out["dropped_relayed"]
+        return out
 
 
 class Radio:
@@ -180,6 +191,8 @@ class Radio:
                 counters.dropped_corrupt += 1
                 continue
             counters.delivered += 1
+            counters.relayed += len(out[-1].relayed)
+            counters.dropped_relayed += out[-1].relay_dropped
         return out
 
     def counters(self, team: str | None = None) -> RadioCounters:

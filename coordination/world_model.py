@@ -25,7 +25,7 @@ import math
 from arena.dimensions import DEFAULT_FIELD, FieldDimensions
 from coordination.allocation import Assignment, allocate
 from coordination.config import CoordinationConfig
-from coordination.messages import CoordinationMessage, decode, encode
+from coordination.messages import MAX_RELAYED, CoordinationMessage, decode, encode
 from coordination.positions import ideal_pose, supporter_side
 from coordination.roles import Role, check_player
 from coordination.roles import FIELD_ROLES
@@ -192,7 +192,8 @@ class WorldModel:
                 team=self.team, sender=self.player, seq=self._seq, send_time=now, pose=self._own_pose,
                 ball=ball, ball_age=age if ball is not None else math.inf,
                 ball_confidence=conf, ball_distance=distance, role=self.role, team_ball=team_ball,
-                pose_std=self._own_pose_std[0], heading_std=self._own_pose_std[1])
+                pose_std=self._own_pose_std[0], heading_std=self._own_pose_std[1],
+                relayed=self._relayed(now) if self.config.relay_rows else ())
         self._seq = (self._seq + 1) % (1 << 32)
         if self.role is not Role.STRIKER:
             self._claim_since = None
@@ -200,25 +201,54 @@ class WorldModel:
             self._claim_since = now
         # Its own row is the message as teammates decode it (float32 on the wire), so that a
         # near-tie cannot fall one way here and the other way there.
-        self._last_sent = decode(encode(msg))
+        sent = decode(encode(msg))
+        self._last_sent = dataclasses.replace(sent, relayed=()) if sent.relayed else sent
         self._sent.append(self._last_sent)
         return msg
 
     def ingest(self, message: CoordinationMessage, now: float) -> bool:
-        """Take a teammate's message received at `now`; False when ignored (own, other team, not newer)."""
+        """Take a teammate's message received at `now`; False when nothing in it was taken (own, other
+        team, not newer). With `relay_rows`, the teammates' rows it relays are taken too, each when
+        newer by its original send time than the row held of that teammate (`_take`)."""
         if message.team != self.team or message.sender == self.player:
             return False
+        taken = self._take(message, now)
+        if taken:
+            # The radio delays this robot's messages about as much as its teammates': learn by how much.
+            late = max(0.0, now - message.send_time)
+            self._delay += _DELAY_GAIN * (min(late, _DELAY_MAX) - self._delay)
+        if self.config.relay_rows:
+            for row in message.relayed:
+                if row.team == self.team and row.sender != self.player:
+                    # Heard when a direct copy would have come: relaying never keeps a silent
+                    # teammate in the allocation past `teammate_timeout` after it last spoke.
+                    taken |= self._take(row, min(now, row.send_time + self._delay))
+        return taken
+
+    def _take(self, message: CoordinationMessage, received_at: float) -> bool:
+        """Keep `message` as its sender's row if it is newer than the row held (by send time, then
+        sequence); False if not. Relayed rows of its own are not kept with it."""
         prev = self._heard.get(message.sender)
         if prev is not None and not _newer(message, prev.message):
             return False
+        if message.relayed:
+            message = dataclasses.replace(message, relayed=())
         claim = None
         if message.role is Role.STRIKER:
             claim = prev.claim_since if prev is not None and prev.claim_since is not None else message.send_time
-        self._heard[message.sender] = _Heard(message, now, claim)
-        # The radio delays this robot's messages about as much as its teammates': learn by how much.
-        late = max(0.0, now - message.send_time)
-        self._delay += _DELAY_GAIN * (min(late, _DELAY_MAX) - self._delay)
+        if prev is not None:
+            received_at = max(received_at, prev.received_at)
+        self._heard[message.sender] = _Heard(message, received_at, claim)
         return True
+
+    def _relayed(self, now: float) -> tuple[CoordinationMessage, ...]:
+        """The rows this robot relays (`relay_rows`): its active teammates' latest, by player
+        number; the `MAX_RELAYED` newest by send time when it holds more."""
+        rows = list(self.teammates(now).values())
+        if len(rows) > MAX_RELAYED:
+            rows = sorted(sorted(rows, key=lambda m: m.send_time, reverse=True)[:MAX_RELAYED],
+                          key=lambda m: m.sender)
+        return tuple(rows)
 
     def _own_row_message(self, now: float) -> CoordinationMessage:
         """The newest own message the teammates can hold by `now`: sent at least the radio's

@@ -129,6 +129,10 @@ VARIANTS: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     # near-ball hold of the own row (off by default) on.
     "switch-no-reanchor": ("switch", {}),
     "switch-near-hold": ("switch", {"near_hold_m": 0.5}),
+    # Relayed rows (gossip, docs/coordination.md, "Seventh round"): each message also carries the
+    # latest row the sender holds of each teammate, so a robot deaf to one teammate in a loss burst
+    # still gets its row through another (`relay_rows`).
+    "switch-relay": ("switch", {"relay_rows": True}),
     "noswitch": ("noswitch", {}),
 }
 # [match] settings of a variant, beside its [coordination] ones (only those that need some).

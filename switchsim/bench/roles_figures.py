@@ -57,6 +57,8 @@ def open_play_figures(summary: Mapping[str, Any], events: Sequence[Mapping[str, 
         "game_s": duration,
         "goals": summary["goals"][TEAM],
         "one_striker": 1.0 - (none + multi) / duration,
+        # The two ways to miss one striker, apart (the relay round's diagnosis, docs/coordination.md).
+        "no_striker_s": none, "multi_striker_s": multi,
         "changes": len(changes), "changes_calm": len(calm),
         "changes_per_min": len(changes) / minutes, "calm_changes_per_min": len(calm) / minutes,
         "striker_changes": len(strikers), "striker_changes_calm": len(calm_strikers),
