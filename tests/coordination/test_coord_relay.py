@@ -111,8 +111,8 @@ def test_a_damaged_or_ill_sized_relay_block_makes_the_whole_copy_corrupt():
         decode(data[:-1])
     with pytest.raises(CorruptMessageError):
         decode(_recrc(data[:-4] + b"\x00"))  # One byte more than its count says.
-    body = bytearray(data[:SIZE - 4])
-    body[SIZE - 4] = 0  # The relay flag with no rows.
+    body = bytearray(data[:ROW0])
+    body[ROW0 - 1] = 0  # The relay flag with no rows.
     with pytest.raises(CorruptMessageError, match="row count"):
         decode(_recrc(bytes(body)))
 
