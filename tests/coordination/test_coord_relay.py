@@ -273,8 +273,9 @@ class Team:
             self.radio.join("blue", p)
 
     def run(self, seconds, ball=(-0.4, 0.2)):
-        """Ticks of 0.05 s; per tick every robot's (role, rows held) and the worst row age."""
-        out, worst = [], 0.0
+        """Ticks of 0.05 s; per tick every robot's (role, rows held); and the share of (tick, robot,
+        teammate) after the first 2 s where the robot holds no row of the teammate younger than 1 s."""
+        out, stale, counted = [], 0, 0
         for k in range(int(seconds / 0.05)):
             t = 0.05 * k
             for p, wm in self.models.items():
@@ -286,21 +287,22 @@ class Team:
                     wm.decide(t)
                 held = wm.teammates(t)
                 if t > 2.0:
-                    worst = max([worst] + [t - held[q].send_time if q in held else math.inf
-                                           for q in self.POSES if q != p])
+                    ages = [t - held[q].send_time if q in held else math.inf for q in self.POSES if q != p]
+                    stale += sum(a > 1.0 for a in ages)
+                    counted += len(ages)
                 out.append((p, wm.role, tuple(sorted((q, m.send_time) for q, m in held.items()))))
-        return out, worst
+        return out, stale / counted
 
 
 def test_relay_keeps_rows_younger_under_bursts_and_plays_the_same_twice():
     base = CoordinationConfig(teammate_timeout=1.5)
-    plain, plain_worst = Team(base, seed=3).run(40.0)
-    relay, relay_worst = Team(base.replace(relay_rows=True), seed=3).run(40.0)
+    plain, plain_stale = Team(base, seed=3).run(40.0)
+    relay, relay_stale = Team(base.replace(relay_rows=True), seed=3).run(40.0)
     again, _ = Team(base.replace(relay_rows=True), seed=3).run(40.0)
     assert relay == again  # Deterministic: the same seed, the same rounds.
-    # Bursts of 8 at 5 Hz last 1.6 s on average: without relay some row ages past the 1.5-s timeout.
-    assert plain_worst > 1.5
-    assert relay_worst < plain_worst / 2
+    # Bursts of 8 at 5 Hz last 1.6 s on average: without relay rows are often over 1 s old.
+    assert plain_stale > 0.05
+    assert relay_stale < plain_stale / 2, (plain_stale, relay_stale)
 
 
 def test_with_no_loss_relaying_changes_nothing():
