@@ -44,8 +44,8 @@ same row as one that heard it directly, and the two compute the same matrix.
 A message with three relayed rows (a team of four) is 229 bytes; at most
 `MAX_RELAYED` rows keep any message within 508 bytes, the UDP payload that a
 576-byte IP datagram always carries (576 less 60 bytes of IP and 8 of UDP
-header: the SPL standard message's bound of 2015-2018; the ERS-7 league's UDP
-over 802.11b set none of its own). Without the bit a message is the 63 bytes
+header: the bound the SPL standard message, version 7, was sized to; the ERS-7
+league's UDP over 802.11b set none of its own here). Without the bit a message is the 63 bytes
 above, byte for byte.
 
 A relayed row that is malformed (a field out of range, the relaying sender's
