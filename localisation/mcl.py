@@ -29,6 +29,17 @@ distance, anywhere on the carpet facing it). A robot carried somewhere else (a
 kidnap) therefore recovers within a few frames of seeing a landmark, not
 after its cloud has diffused there.
 
+Augmented MCL (Thrun, Burgard & Fox, *Probabilistic Robotics*, 2005, table 8.3
+and ch. 8.3.5): the absolute threshold misses a kidnap whose wrong cloud still
+half-explains the percepts (a spread cloud, a landmark seen at about the
+remembered bearing). So a second test compares the frame evidence's short-term
+average `w_fast` (rate `alpha_fast`) with its long-term average `w_slow`
+(rate `alpha_slow`): a share max(0, 1 − w_fast / w_slow) of the particles is
+reset, the larger of the two shares wins. A robot that always sees poorly
+(far landmarks, a bad camera) has a low `w_slow` as well and does not reset;
+one whose evidence falls from its usual level does (docs/localisation.md,
+"Kidnap recovery (session 11)").
+
 Resampling: systematic (low variance), when the effective sample size drops
 below `resample_below` × N.
 """
@@ -84,6 +95,7 @@ class MonteCarloLocaliser:
         self._steps: dict[int, np.ndarray] = {}  # `_resample`'s 0, 1, ..., keep - 1, by keep.
         self._bounds = np.array(self.config.bounds, dtype=float)
         self.evidence = 1.0
+        self.w_slow = self.w_fast = None  # Augmented MCL's averages; the first frame's evidence starts both.
         self.resets = 0  # Particles replaced by sensor resetting, in all.
         self.dropped = 0  # Percepts naming no known landmark (counted, not used).
         if start is None:
@@ -216,6 +228,14 @@ class MonteCarloLocaliser:
             w /= total
         self.weights = w
         share = max(0.0, 1.0 - self.evidence / c.reset_threshold)
+        if c.augmented:
+            if self.w_slow is None:
+                self.w_slow = self.w_fast = frame_evidence
+            else:
+                self.w_slow += c.alpha_slow * (frame_evidence - self.w_slow)
+                self.w_fast += c.alpha_fast * (frame_evidence - self.w_fast)
+            if self.w_slow > 0:
+                share = max(share, 1.0 - self.w_fast / self.w_slow)
         # One landmark alone only says "somewhere on a ring": reset from two or more, which the
         # new poses must all agree with (they are weighed by every percept of the frame), or from
         # one with a distance (`reset_from_ranged`): the ring, narrowed by the next landmark seen.

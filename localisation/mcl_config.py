@@ -30,6 +30,13 @@ class MCLConfig:
         seen bearing; the next landmark seen picks the right part). A kidnapped robot that watches
         the ball or scans seldom has two landmarks in one frame: in a match (seed 0) the two-landmark
         rule took 4-6 s to recover from a kidnap.
+      augmented: also reset by Augmented MCL (Thrun, Burgard & Fox, Probabilistic Robotics ch. 8.3.5):
+        a share max(0, 1 - w_fast / w_slow) of the particles, the short-term average of the frame
+        evidence against its long-term one. After the landmark misreads were mended (session 11)
+        the absolute threshold alone left kidnapped robots lost for 16-26 s: their wrong cloud
+        still half-explained the percepts (docs/localisation.md, "Kidnap recovery (session 11)").
+      alpha_slow, alpha_fast: the two averages' weights of a new frame (0 < alpha_slow < alpha_fast
+        <= 1); chosen by the sweep in that section.
       cluster_xy, cluster_theta: the estimate is the weighted mean of the particles within these
         of the heaviest cell of a coarse grid (one mode of a cloud that may have several), m and rad.
       resample_below: resample when the effective sample size is below this share of the particles.
@@ -49,6 +56,9 @@ class MCLConfig:
     evidence_rate: float = 0.15
     reset_min_percepts: int = 2
     reset_from_ranged: bool = True
+    augmented: bool = True
+    alpha_slow: float = 0.03
+    alpha_fast: float = 0.1
     cluster_xy: float = 0.5
     cluster_theta: float = 0.6
     resample_below: float = 0.5
@@ -75,5 +85,14 @@ class MCLConfig:
             value = getattr(self, name)
             if not (0.0 < value <= 1.0):
                 raise ValueError(f"MCLConfig.{name} must be in (0, 1], got {value!r}")
+        if not isinstance(self.augmented, bool):
+            raise ValueError(f"MCLConfig.augmented must be true or false, got {self.augmented!r}")
+        for name in ("alpha_slow", "alpha_fast"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and 0.0 < value <= 1.0):
+                raise ValueError(f"MCLConfig.{name} must be in (0, 1], got {value!r}")
+        if not self.alpha_slow < self.alpha_fast:
+            raise ValueError(f"MCLConfig.alpha_slow ({self.alpha_slow!r}) must be less than "
+                             f"alpha_fast ({self.alpha_fast!r}): the long-term average is the slower")
         if not (len(self.bounds) == 2 and all(math.isfinite(b) and b > 0 for b in self.bounds)):
             raise ValueError(f"MCLConfig.bounds must be two positive numbers, got {self.bounds!r}")
