@@ -34,8 +34,11 @@ and ch. 8.3.5): the absolute threshold misses a kidnap whose wrong cloud still
 half-explains the percepts (a spread cloud, a landmark seen at about the
 remembered bearing). So a second test compares the frame evidence's short-term
 average `w_fast` (rate `alpha_fast`) with its long-term average `w_slow`
-(rate `alpha_slow`): a share max(0, 1 − w_fast / w_slow) of the particles is
-reset, the larger of the two shares wins. A robot that always sees poorly
+(rate `alpha_slow`): a share max(0, 1 − w_fast / (`reset_ratio` × w_slow)) of
+the particles is reset, the larger of the two shares wins. (`reset_ratio` 1 is
+the book's rule; a match's frame evidence is so noisy, one landmark at a time,
+that the book's rule resets all the time: resetting starts only when the
+short-term average falls below that share of the long-term one.) A robot that always sees poorly
 (far landmarks, a bad camera) has a low `w_slow` as well and does not reset;
 one whose evidence falls from its usual level does (docs/localisation.md,
 "Kidnap recovery (session 11)").
@@ -235,7 +238,7 @@ class MonteCarloLocaliser:
                 self.w_slow += c.alpha_slow * (frame_evidence - self.w_slow)
                 self.w_fast += c.alpha_fast * (frame_evidence - self.w_fast)
             if self.w_slow > 0:
-                share = max(share, 1.0 - self.w_fast / self.w_slow)
+                share = max(share, 1.0 - self.w_fast / (c.reset_ratio * self.w_slow))
         # One landmark alone only says "somewhere on a ring": reset from two or more, which the
         # new poses must all agree with (they are weighed by every percept of the frame), or from
         # one with a distance (`reset_from_ranged`): the ring, narrowed by the next landmark seen.

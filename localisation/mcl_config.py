@@ -37,6 +37,10 @@ class MCLConfig:
         still half-explained the percepts (docs/localisation.md, "Kidnap recovery (session 11)").
       alpha_slow, alpha_fast: the two averages' weights of a new frame (0 < alpha_slow < alpha_fast
         <= 1); chosen by the sweep in that section.
+      reset_ratio: resetting starts when w_fast falls below this share of w_slow (the book: 1). In a
+        match the frame evidence of one landmark at a time swings 0.05-0.7 and the book's rule reset
+        ~16000 particles a minute in seed 0, within 0.3 m / 15 deg fell 71.6 -> 55.9 %; chosen by
+        the match sweep in that section.
       cluster_xy, cluster_theta: the estimate is the weighted mean of the particles within these
         of the heaviest cell of a coarse grid (one mode of a cloud that may have several), m and rad.
       resample_below: resample when the effective sample size is below this share of the particles.
@@ -59,6 +63,7 @@ class MCLConfig:
     augmented: bool = True
     alpha_slow: float = 0.03
     alpha_fast: float = 0.1
+    reset_ratio: float = 0.8
     cluster_xy: float = 0.5
     cluster_theta: float = 0.6
     resample_below: float = 0.5
@@ -81,7 +86,7 @@ class MCLConfig:
         for name in ("cluster_xy", "cluster_theta"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) > 0):
                 raise ValueError(f"MCLConfig.{name} must be positive, got {getattr(self, name)!r}")
-        for name in ("outlier", "reset_threshold", "evidence_rate", "resample_below"):
+        for name in ("outlier", "reset_threshold", "evidence_rate", "resample_below", "reset_ratio"):
             value = getattr(self, name)
             if not (0.0 < value <= 1.0):
                 raise ValueError(f"MCLConfig.{name} must be in (0, 1], got {value!r}")

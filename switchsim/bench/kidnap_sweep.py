@@ -1,6 +1,7 @@
 """A synthetic kidnap sweep for the particle filter's resetting constants (no simulator, numpy only).
 
     python -m switchsim.bench.kidnap_sweep [--seeds 4] [--seconds 120]
+    python -m switchsim.bench.kidnap_sweep --match 1 [--match-seed 0]   # reset_ratio, camera matches
 
 Why synthetic: a camera match costs ~1.2 CPU-minutes and has one kidnap a minute; this costs
 a few CPU-seconds per setting. It is the sweep that chose `MCLConfig.alpha_slow` and `alpha_fast`
@@ -119,11 +120,45 @@ def sweep(settings, seeds: int, seconds: float) -> list[tuple[dict, dict]]:
     return out
 
 
+def match_sweep(settings, seed: int, minutes: float) -> None:
+    """The same settings in camera matches (`switchsim bench localisation`'s default run, its kidnaps
+    every 15 s). The match builds each robot's `MCLConfig` in `controllers.localiser`; the sweep
+    gives that module a class with the setting's defaults (and restores it)."""
+    import functools
+
+    from controllers import localiser
+    from switchsim.bench.localisation import WITHIN_DEG, play_one
+
+    print(f"camera match, seed {seed}, {minutes:g} min, kidnaps every 15 s")
+    for changes in settings:
+        localiser.MCLConfig = functools.partial(MCLConfig, **changes)
+        try:
+            r = play_one(seed, minutes, 15.0)
+        finally:
+            localiser.MCLConfig = MCLConfig
+        rows = r["rows"]
+        within = np.mean((rows[:, 2] <= 0.3) & (np.degrees(rows[:, 3]) <= WITHIN_DEG))
+        kid = [f"{s:.2f}" for a, s in r["recoveries"] if not a]
+        label = ", ".join(f"{k}={v}" for k, v in changes.items())
+        print(f"{label:<40} within {100 * within:.1f} %, p90 {np.percentile(rows[:, 2], 90):.3f} m, "
+              f"kidnap recovery {kid} s, resets {r['resets']}", flush=True)
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seeds", type=int, default=4)
     parser.add_argument("--seconds", type=float, default=120.0)
+    parser.add_argument("--match", type=float, metavar="MINUTES", default=None,
+                        help="instead: the reset_ratio sweep in one camera match of MINUTES (seed --match-seed)")
+    parser.add_argument("--match-seed", type=int, default=0)
+    parser.add_argument("--set", action="append", default=None, metavar="NAME=VALUE,...",
+                        help="with --match: one setting to play (repeatable), e.g. alpha_slow=0.003,reset_ratio=0.7")
     args = parser.parse_args(argv)
+    if args.match is not None:
+        settings = ([{"reset_ratio": r} for r in (0.3, 0.5, 0.7)] if not args.set else
+                    [{k: float(v) for k, v in (kv.split("=") for kv in one.split(","))} for one in args.set])
+        match_sweep(settings, args.match_seed, args.match)
+        return
     settings = [{"augmented": False}]
     settings += [{"alpha_slow": s, "alpha_fast": f} for f in (0.05, 0.1, 0.2, 0.4) for s in (0.002, 0.01, 0.03)
                  if s < f]
