@@ -160,7 +160,7 @@ def main(argv=None) -> None:
         match_sweep(settings, args.match_seed, args.match)
         return
     settings = [{"augmented": False}]
-    settings += [{"alpha_slow": s, "alpha_fast": f} for f in (0.05, 0.1, 0.2, 0.4) for s in (0.002, 0.01, 0.03)
+    settings += [{"alpha_slow": s, "alpha_fast": f, "reset_ratio": 1.0} for f in (0.05, 0.1, 0.2, 0.4) for s in (0.002, 0.01, 0.03)
                  if s < f]
     print(f"synthetic kidnaps every 15 s, {args.seeds} seeds x {args.seconds:.0f} s")
     print(f"{'setting':<36} {'kidnaps':>7} {'median s':>8} {'max s':>6} {'lost':>4} {'tracking':>8} {'resets/min':>10}")

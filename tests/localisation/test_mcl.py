@@ -80,21 +80,6 @@ def test_sensor_resetting_recovers_a_kidnapped_robot_and_is_what_recovers_it():
     assert resets_off == 0 and dxy_off > 1.0
 
 
-def _kidnap_recovery(config, wrong, seed, true=(1.0, 0.5, 0.0), periods=200, turn=0.03):
-    """Periods until a robot that tracked at `true`, then was carried to `wrong` unannounced, is
-    estimated within 0.3 m and 15° again (turning on the spot, sensing each period); None if never."""
-    rng = np.random.default_rng(seed)
-    mcl = MonteCarloLocaliser(LANDMARKS, config, np.random.default_rng(6), start=true)
-    _turn_and_look(mcl, true, rng, 60, turn)  # Tracking first: the running averages learn the usual evidence.
-    pose = tuple(wrong)
-    for k in range(periods):
-        pose = _turn_and_look(mcl, pose, rng, 1, turn)
-        dxy, dth = _error(mcl, pose)
-        if dxy < 0.3 and dth < math.radians(15):
-            return k
-    return None
-
-
 def test_augmented_resetting_alone_finds_a_kidnapped_robot():
     # The absolute threshold off (no evidence falls below 1e-9): only w_fast / w_slow resets.
     (dxy, dth), resets = _kidnap_after(MCLConfig(reset_threshold=1e-9))
@@ -111,21 +96,42 @@ def _kidnap_after(config):
     return _error(mcl, pose), mcl.resets
 
 
-def test_augmented_resetting_finds_kidnapped_robots_sooner_than_the_threshold_alone():
-    # 8 kidnaps x 2 seeds from one tracked pose, mostly one landmark in view at a time (as in a
-    # match): the wrong cloud, or a ring of reset poses about the one landmark seen, half-explains the
-    # percepts, the running evidence stays above reset_threshold and the threshold resets a few
-    # particles only (docs/localisation.md, "Kidnap recovery (session 11)").
-    wrongs = [(-1.5, -1.0, 2.0), (1.3, 0.5, 0.0), (1.0, 0.9, 0.1), (1.6, 0.8, 0.2), (0.5, 0.5, 0.0),
-              (1.0, 0.5, 0.5), (1.0, -0.5, 0.0), (0.0, 0.0, 1.0)]
+@pytest.mark.parametrize("rot", [0.5, 0.8, -0.8])
+def test_a_sure_wrong_cloud_that_explains_one_landmark_of_two_is_reset(rot):
+    # The failure seen in a match (docs/localisation.md, "Kidnap recovery (session 11)"): the cloud
+    # sits, sure, at a wrong pose that explains one landmark exactly (on its ring, facing it at the
+    # seen bearing: what a reset from that one landmark leaves) and the second not at all. The
+    # frame evidence (a per-percept geometric mean) stays ~0.15-0.35, above reset_threshold, so the
+    # threshold alone never resets; against the evidence it had while tracking, it is a drop.
+    true = (1.0, 0.3, 0.0)  # Both red goal posts in view.
 
-    def periods(config):
-        out = [_kidnap_recovery(config, w, seed) for w in wrongs for seed in (5, 6)]
-        return np.array([200 if k is None else k for k in out])
+    def periods_to_recover(config):
+        rng = np.random.default_rng(5)
+        mcl = MonteCarloLocaliser(LANDMARKS, config, np.random.default_rng(6), start=true)
+        for _ in range(60):  # Tracking: the averages learn the evidence of seeing both posts.
+            mcl.predict((0.0, 0.0, 0.0))
+            mcl.update(_percepts(true, rng))
+        seen = _percepts(true, rng)
+        assert [p.name for p in seen] == ["goal_red_post_left", "goal_red_post_right"]
+        ax, ay = LANDMARKS[seen[0].name]
+        c, s = math.cos(rot), math.sin(rot)  # The true pose turned by `rot` about the left post.
+        wrong = (ax + c * (true[0] - ax) - s * (true[1] - ay), ay + s * (true[0] - ax) + c * (true[1] - ay),
+                 true[2] + rot)
+        n = len(mcl.particles)
+        mcl.particles[:] = np.asarray(wrong) + rng.normal(0.0, 0.05, (n, 3))
+        mcl.weights.fill(1.0 / n)
+        for k in range(150):
+            mcl.predict((0.0, 0.0, 0.0))
+            mcl.update(_percepts(true, rng))
+            dxy, dth = _error(mcl, true)
+            if dxy < 0.3 and dth < math.radians(15):
+                return k, mcl.resets
+        return None, mcl.resets
 
-    on, off = periods(MCLConfig()), periods(MCLConfig(augmented=False))
-    assert np.median(on) <= 0.6 * np.median(off), (on.tolist(), off.tolist())
-    assert (on < 30).sum() > (off < 30).sum(), (on.tolist(), off.tolist())
+    k_off, resets_off = periods_to_recover(MCLConfig(augmented=False))
+    assert k_off is None and resets_off == 0  # 150 periods (4.8 s) lost, not one reset.
+    k_on, resets_on = periods_to_recover(MCLConfig())
+    assert k_on is not None and k_on <= 20 and resets_on > 0, (k_on, resets_on)
 
 
 def test_a_known_placement_resets_around_the_pose():
