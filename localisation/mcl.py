@@ -38,7 +38,9 @@ average `w_fast` (rate `alpha_fast`) with its long-term average `w_slow`
 the particles is reset, the larger of the two shares wins. (`reset_ratio` 1 is
 the book's rule; a match's frame evidence is so noisy, one landmark at a time,
 that the book's rule resets all the time: resetting starts only when the
-short-term average falls below that share of the long-term one.) A robot that always sees poorly
+short-term average falls below that share of the long-term one.) Off by
+default (`MCLConfig.augmented`): in the bench's matches it found kidnapped
+robots again within seconds but unsettled seed 1's open play. A robot that always sees poorly
 (far landmarks, a bad camera) has a low `w_slow` as well and does not reset;
 one whose evidence falls from its usual level does (docs/localisation.md,
 "Kidnap recovery (session 11)").

@@ -35,6 +35,8 @@ class MCLConfig:
         evidence against its long-term one. After the landmark misreads were mended (session 11)
         the absolute threshold alone left kidnapped robots lost for 16-26 s: their wrong cloud
         still half-explained the percepts (docs/localisation.md, "Kidnap recovery (session 11)").
+        Off by default: with it kidnaps were found in 3.2 / 6.2 s (median / max, 2 kidnaps) instead of
+        16.3 / 25.8 s, but seed 1's open play around them fell from 84.6 to 60.0 % within 0.3 m / 15 deg.
       alpha_slow, alpha_fast: the two averages' weights of a new frame (0 < alpha_slow < alpha_fast
         <= 1); chosen by the sweep in that section.
       reset_ratio: resetting starts when w_fast falls below this share of w_slow (the book: 1). In a
@@ -60,7 +62,7 @@ class MCLConfig:
     evidence_rate: float = 0.15
     reset_min_percepts: int = 2
     reset_from_ranged: bool = True
-    augmented: bool = True
+    augmented: bool = False  # Off: in the bench's default run it helped seed 0 and hurt seed 1 (see the doc).
     alpha_slow: float = 0.03
     alpha_fast: float = 0.1
     reset_ratio: float = 0.8

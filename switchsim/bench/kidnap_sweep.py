@@ -103,7 +103,7 @@ def run(config: MCLConfig, seed: int, seconds: float, kidnap_every: float = 15.0
 def sweep(settings, seeds: int, seconds: float) -> list[tuple[dict, dict]]:
     out = []
     for changes in settings:
-        config = MCLConfig(**changes)
+        config = MCLConfig(**{"augmented": True, **changes})  # Augmented resetting on unless a row says.
         rec, track, resets = [], [], 0
         for s in range(seeds):
             r = run(config, s, seconds)
@@ -131,7 +131,7 @@ def match_sweep(settings, seed: int, minutes: float) -> None:
 
     print(f"camera match, seed {seed}, {minutes:g} min, kidnaps every 15 s")
     for changes in settings:
-        localiser.MCLConfig = functools.partial(MCLConfig, **changes)
+        localiser.MCLConfig = functools.partial(MCLConfig, **{"augmented": True, **changes})
         try:
             r = play_one(seed, minutes, 15.0)
         finally:
@@ -160,8 +160,8 @@ def main(argv=None) -> None:
         match_sweep(settings, args.match_seed, args.match)
         return
     settings = [{"augmented": False}]
-    settings += [{"alpha_slow": s, "alpha_fast": f, "reset_ratio": 1.0} for f in (0.05, 0.1, 0.2, 0.4) for s in (0.002, 0.01, 0.03)
-                 if s < f]
+    settings += [{"alpha_slow": s, "alpha_fast": f, "reset_ratio": 1.0}
+                 for f in (0.05, 0.1, 0.2, 0.4) for s in (0.002, 0.01, 0.03) if s < f]
     print(f"synthetic kidnaps every 15 s, {args.seeds} seeds x {args.seconds:.0f} s")
     print(f"{'setting':<36} {'kidnaps':>7} {'median s':>8} {'max s':>6} {'lost':>4} {'tracking':>8} {'resets/min':>10}")
     for changes, r in sweep(settings, args.seeds, args.seconds):

@@ -46,19 +46,13 @@ def _turn_and_look(mcl, pose, rng, periods, turn=0.06):
 
 
 def test_converges_from_a_spread_start():
-    # Four seeds, not one: with augmented resetting (session 11) seed 1 alone ended 0.151 m off, the
-    # others 0.003-0.06 m (8 seeds: mean 0.053 m with it, 0.051 m without; the draws differ).
-    errors = []
-    for seed in range(1, 5):
-        rng = np.random.default_rng(seed)
-        mcl = MonteCarloLocaliser(LANDMARKS, MCLConfig(), np.random.default_rng(seed + 1))  # Uniform over the carpet.
-        assert mcl.estimate().std_xy > 1.0
-        pose = _turn_and_look(mcl, (0.6, -0.8, 0.3), rng, 120)
-        dxy, dth = _error(mcl, pose)
-        assert dxy < 0.2 and dth < math.radians(5), (seed, dxy, math.degrees(dth))
-        assert mcl.estimate().std_xy < 0.2
-        errors.append(dxy)
-    assert np.median(errors) < 0.1, errors
+    rng = np.random.default_rng(1)
+    mcl = MonteCarloLocaliser(LANDMARKS, MCLConfig(), np.random.default_rng(2))  # Uniform over the carpet.
+    assert mcl.estimate().std_xy > 1.0
+    pose = _turn_and_look(mcl, (0.6, -0.8, 0.3), rng, 120)
+    dxy, dth = _error(mcl, pose)
+    assert dxy < 0.15 and dth < math.radians(5), (dxy, math.degrees(dth))
+    assert mcl.estimate().std_xy < 0.2
 
 
 def test_sensor_resetting_recovers_a_kidnapped_robot_and_is_what_recovers_it():
@@ -82,7 +76,7 @@ def test_sensor_resetting_recovers_a_kidnapped_robot_and_is_what_recovers_it():
 
 def test_augmented_resetting_alone_finds_a_kidnapped_robot():
     # The absolute threshold off (no evidence falls below 1e-9): only w_fast / w_slow resets.
-    (dxy, dth), resets = _kidnap_after(MCLConfig(reset_threshold=1e-9))
+    (dxy, dth), resets = _kidnap_after(MCLConfig(reset_threshold=1e-9, augmented=True))
     assert resets > 0 and dxy < 0.3 and dth < math.radians(15), (dxy, math.degrees(dth), resets)
     (dxy_off, _), resets_off = _kidnap_after(MCLConfig(reset_threshold=1e-9, augmented=False))
     assert resets_off == 0 and dxy_off > 1.0
@@ -130,7 +124,7 @@ def test_a_sure_wrong_cloud_that_explains_one_landmark_of_two_is_reset(rot):
 
     k_off, resets_off = periods_to_recover(MCLConfig(augmented=False))
     assert k_off is None and resets_off == 0  # 150 periods (4.8 s) lost, not one reset.
-    k_on, resets_on = periods_to_recover(MCLConfig())
+    k_on, resets_on = periods_to_recover(MCLConfig(augmented=True))
     assert k_on is not None and k_on <= 20 and resets_on > 0, (k_on, resets_on)
 
 
