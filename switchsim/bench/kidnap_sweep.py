@@ -32,6 +32,7 @@ import numpy as np
 from localisation.mcl import MonteCarloLocaliser
 from localisation.mcl_config import MCLConfig
 from perception.landmarks import LandmarkPercept, landmark_map
+from switchsim import arg_types
 
 DT = 0.032
 HALF = (2.7, 1.8)  # Where the robot walks: inside the field lines (metres).
@@ -144,19 +145,38 @@ def match_sweep(settings, seed: int, minutes: float) -> None:
               f"kidnap recovery {kid} s, resets {r['resets']}", flush=True)
 
 
+def _setting(parser, text: str) -> dict:
+    """`--set`'s "name=value,...": MCLConfig's numeric fields, checked by MCLConfig itself."""
+    out = {}
+    for kv in text.split(","):
+        name, _, value = kv.partition("=")
+        field = MCLConfig.__dataclass_fields__.get(name.strip())
+        if field is None or field.type not in ("float", "int"):
+            parser.error(f"--set: {name.strip()!r} is not a numeric MCLConfig field (in {text!r})")
+        try:
+            out[name.strip()] = (int if field.type == "int" else float)(value)
+        except ValueError:
+            parser.error(f"--set: {name.strip()} needs a number, got {value!r}")
+    try:
+        MCLConfig(**out)
+    except ValueError as exc:
+        parser.error(f"--set {text!r}: {exc}")
+    return out
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--seeds", type=int, default=4)
-    parser.add_argument("--seconds", type=float, default=120.0)
-    parser.add_argument("--match", type=float, metavar="MINUTES", default=None,
+    parser.add_argument("--seeds", type=arg_types.positive_int, default=4, help="synthetic runs per setting")
+    parser.add_argument("--seconds", type=arg_types.seconds, default=120.0, help="length of each synthetic run")
+    parser.add_argument("--match", type=arg_types.minutes, metavar="MINUTES", default=None,
                         help="instead: the reset_ratio sweep in one camera match of MINUTES (seed --match-seed)")
-    parser.add_argument("--match-seed", type=int, default=0)
+    parser.add_argument("--match-seed", type=arg_types.seed, default=0)
     parser.add_argument("--set", action="append", default=None, metavar="NAME=VALUE,...",
                         help="with --match: one setting to play (repeatable), e.g. alpha_slow=0.003,reset_ratio=0.7")
     args = parser.parse_args(argv)
     if args.match is not None:
         settings = ([{"reset_ratio": r} for r in (0.3, 0.5, 0.7)] if not args.set else
-                    [{k: float(v) for k, v in (kv.split("=") for kv in one.split(","))} for one in args.set])
+                    [_setting(parser, one) for one in args.set])
         match_sweep(settings, args.match_seed, args.match)
         return
     settings = [{"augmented": False}]
