@@ -31,18 +31,19 @@ class MCLConfig:
         the ball or scans seldom has two landmarks in one frame: in a match (seed 0) the two-landmark
         rule took 4-6 s to recover from a kidnap.
       augmented: also reset by Augmented MCL (Thrun, Burgard & Fox, Probabilistic Robotics ch. 8.3.5):
-        a share max(0, 1 - w_fast / w_slow) of the particles, the short-term average of the frame
+        a share max(0, 1 - w_fast / (reset_ratio * w_slow)) of the particles, the short-term average of the frame
         evidence against its long-term one. After the landmark misreads were mended (session 11)
         the absolute threshold alone left kidnapped robots lost for 16-26 s: their wrong cloud
         still half-explained the percepts (docs/localisation.md, "Kidnap recovery (session 11)").
-        Off by default: with it kidnaps were found in 3.2 / 6.2 s (median / max, 2 kidnaps) instead of
-        16.3 / 25.8 s, but seed 1's open play around them fell from 84.6 to 60.0 % within 0.3 m / 15 deg.
+        Off by default: on (reset_ratio 0.7), the bench's default run (seeds 0-1) found its 2 kidnaps
+        in 3.2 / 6.2 s instead of 16.3 / 25.8 s and was within 0.3 m / 15 deg 83.4 % instead of 78.1 %,
+        but open play fell from 83.7 to 82.2 % (N = 2 matches each; the lead decides).
       alpha_slow, alpha_fast: the two averages' weights of a new frame (0 < alpha_slow < alpha_fast
         <= 1); chosen by the sweep in that section.
       reset_ratio: resetting starts when w_fast falls below this share of w_slow (the book: 1). In a
         match the frame evidence of one landmark at a time swings 0.05-0.7 and the book's rule reset
-        ~16000 particles a minute in seed 0, within 0.3 m / 15 deg fell 71.6 -> 55.9 %; chosen by
-        the match sweep in that section.
+        ~16000 particles a minute in seed 0, within 0.3 m / 15 deg fell 71.6 -> 55.9 %; 0.5 never
+        reset, 0.8 helped seed 0 and broke seed 1, 0.7 helped both (the match sweep in that section).
       cluster_xy, cluster_theta: the estimate is the weighted mean of the particles within these
         of the heaviest cell of a coarse grid (one mode of a cloud that may have several), m and rad.
       resample_below: resample when the effective sample size is below this share of the particles.
@@ -62,10 +63,10 @@ class MCLConfig:
     evidence_rate: float = 0.15
     reset_min_percepts: int = 2
     reset_from_ranged: bool = True
-    augmented: bool = False  # Off: in the bench's default run it helped seed 0 and hurt seed 1 (see the doc).
+    augmented: bool = False  # Off: not better in open play (see the doc); 0.7 below if turned on.
     alpha_slow: float = 0.03
     alpha_fast: float = 0.1
-    reset_ratio: float = 0.8
+    reset_ratio: float = 0.7
     cluster_xy: float = 0.5
     cluster_theta: float = 0.6
     resample_below: float = 0.5
