@@ -40,7 +40,8 @@ the book's rule; a match's frame evidence is so noisy, one landmark at a time,
 that the book's rule resets all the time: resetting starts only when the
 short-term average falls below that share of the long-term one.) Off by
 default (`MCLConfig.augmented`): in the bench's matches it found kidnapped
-robots again within seconds but unsettled seed 1's open play. A robot that always sees poorly
+robots again in 3-6 s instead of 16-26 s, but open play was 1.5 points less
+often within 0.3 m and 15 degrees. A robot that always sees poorly
 (far landmarks, a bad camera) has a low `w_slow` as well and does not reset;
 one whose evidence falls from its usual level does (docs/localisation.md,
 "Kidnap recovery (session 11)").
