@@ -68,9 +68,66 @@ def test_sensor_resetting_recovers_a_kidnapped_robot_and_is_what_recovers_it():
 
     (dxy, dth), resets = run(MCLConfig())
     assert dxy < 0.3 and dth < math.radians(15) and resets > 0
-    # Control: the same with resetting off (a threshold no evidence falls below) stays lost.
-    (dxy_off, _), resets_off = run(MCLConfig(reset_threshold=1e-9))
+    # Control: the same with resetting off (a threshold no evidence falls below, no augmented
+    # resetting) stays lost.
+    (dxy_off, _), resets_off = run(MCLConfig(reset_threshold=1e-9, augmented=False))
     assert resets_off == 0 and dxy_off > 1.0
+
+
+def test_augmented_resetting_alone_finds_a_kidnapped_robot():
+    # The absolute threshold off (no evidence falls below 1e-9): only w_fast / w_slow resets.
+    (dxy, dth), resets = _kidnap_after(MCLConfig(reset_threshold=1e-9, augmented=True))
+    assert resets > 0 and dxy < 0.3 and dth < math.radians(15), (dxy, math.degrees(dth), resets)
+    (dxy_off, _), resets_off = _kidnap_after(MCLConfig(reset_threshold=1e-9, augmented=False))
+    assert resets_off == 0 and dxy_off > 1.0
+
+
+def _kidnap_after(config):
+    rng = np.random.default_rng(5)
+    mcl = MonteCarloLocaliser(LANDMARKS, config, np.random.default_rng(6), start=(1.0, 0.5, 0.0))
+    _turn_and_look(mcl, (1.0, 0.5, 0.0), rng, 40)
+    pose = _turn_and_look(mcl, (-1.5, -1.0, 2.0), rng, 60)
+    return _error(mcl, pose), mcl.resets
+
+
+@pytest.mark.parametrize("rot", [0.8, -0.8, 1.2])
+def test_a_sure_wrong_cloud_that_explains_one_landmark_of_two_is_reset(rot):
+    # The failure seen in a match (docs/localisation.md, "Kidnap recovery (session 11)"): the cloud
+    # sits, sure, at a wrong pose that explains one landmark exactly (on its ring, facing it at the
+    # seen bearing: what a reset from that one landmark leaves) and the second not at all. The
+    # frame evidence (a per-percept geometric mean) stays ~0.15-0.35, above reset_threshold, so the
+    # threshold alone never resets; against the evidence it had while tracking, it is a drop.
+    # (Turned by 0.3 or 0.5 rad about the post, the wrong pose explains the second post well enough
+    # that reset_ratio 0.7 does not reset either: 0.8 resets at 0.5, neither at 0.3.)
+    true = (1.0, 0.3, 0.0)  # Both red goal posts in view.
+
+    def periods_to_recover(config):
+        rng = np.random.default_rng(5)
+        mcl = MonteCarloLocaliser(LANDMARKS, config, np.random.default_rng(6), start=true)
+        for _ in range(60):  # Tracking: the averages learn the evidence of seeing both posts.
+            mcl.predict((0.0, 0.0, 0.0))
+            mcl.update(_percepts(true, rng))
+        seen = _percepts(true, rng)
+        assert [p.name for p in seen] == ["goal_red_post_left", "goal_red_post_right"]
+        ax, ay = LANDMARKS[seen[0].name]
+        c, s = math.cos(rot), math.sin(rot)  # The true pose turned by `rot` about the left post.
+        wrong = (ax + c * (true[0] - ax) - s * (true[1] - ay), ay + s * (true[0] - ax) + c * (true[1] - ay),
+                 true[2] + rot)
+        n = len(mcl.particles)
+        mcl.particles[:] = np.asarray(wrong) + rng.normal(0.0, 0.05, (n, 3))
+        mcl.weights.fill(1.0 / n)
+        for k in range(150):
+            mcl.predict((0.0, 0.0, 0.0))
+            mcl.update(_percepts(true, rng))
+            dxy, dth = _error(mcl, true)
+            if dxy < 0.3 and dth < math.radians(15):
+                return k, mcl.resets
+        return None, mcl.resets
+
+    k_off, resets_off = periods_to_recover(MCLConfig(augmented=False))
+    assert k_off is None and resets_off == 0  # 150 periods (4.8 s) lost, not one reset.
+    k_on, resets_on = periods_to_recover(MCLConfig(augmented=True))
+    assert k_on is not None and k_on <= 20 and resets_on > 0, (k_on, resets_on)
 
 
 def test_a_known_placement_resets_around_the_pose():
@@ -117,6 +174,8 @@ def test_odometry_scales_the_command_and_keeps_the_motion_since_a_capture():
 @pytest.mark.parametrize("bad, message", [
     (dict(particles=5), "particles"), (dict(outlier=0.0), "outlier"), (dict(trans_noise=-1.0), "trans_noise"),
     (dict(bounds=(3.0, 0.0)), "bounds"), (dict(reset_min_percepts=0), "reset_min_percepts"),
+    (dict(alpha_slow=0.0), "alpha_slow"), (dict(alpha_fast=1.5), "alpha_fast"),
+    (dict(alpha_slow=0.2, alpha_fast=0.1), "less than"), (dict(augmented=1), "augmented"),
 ])
 def test_config_is_validated(bad, message):
     with pytest.raises(ValueError, match=message):
