@@ -82,6 +82,15 @@ bit-identical: before the two defaults changed, `global`,
 `global-physics-thread`, `4v4-league` and `every-verb` were still as recorded
 in session 8.
 
+They were re-recorded an eighth time, once, after session 11's changes had
+all landed together. Play changes on purpose in camera perception only: the
+landmark detector no longer reads a thin curve of goal colour (the ball's rim,
+a beacon band's sliver) or a beacon's goal-coloured band as a goal (issue 14,
+docs/localisation.md, "Landmark misreads"). So `camera`, `boxes-camera` and
+`boxes-camera-physics-thread` changed; `global`, `global-physics-thread`,
+`4v4-league` and `every-verb` are as recorded in session 9 (relayed rows and
+augmented resetting are off by default, and leave them as they were).
+
 A branch that changes play on purpose (a new skill, a retuned walk, another
 allocation) must update them, and say in its commit message why the match
 changed. Print the current ones with
@@ -190,7 +199,7 @@ CASES = {
     "every-verb": lambda: _play_scenario(_every_verb()),
 }
 
-# Recorded after session 9's changes (see the module docstring).
+# Recorded after session 11's changes (see the module docstring).
 EXPECTED: dict[str, dict[str, str]] = {
     'global': {
         "qpos": "7721d10defaf9f6a",
@@ -211,22 +220,22 @@ EXPECTED: dict[str, dict[str, str]] = {
         "summary": "15ccfd70389214d1"
     },
     'camera': {
-        "qpos": "b5e55743da53c332",
+        "qpos": "b01e1c21fd6f5ad2",
         "time": "19.999999999999794",
-        "trace.ball": "79a41f5082dc5f1f",
-        "trace.ball_estimates": "97921f432ac58b05",
-        "trace.pose_estimates": "d01432a75245a72e",
-        "trace.pose_std": "6c637696eff05245",
-        "trace.poses": "15d4a0e114dc6849",
-        "trace.qpos": "210663b57546a7d9",
+        "trace.ball": "ba439667a52f0397",
+        "trace.ball_estimates": "3efa0f927cac7b4b",
+        "trace.pose_estimates": "dc44f69b4feddc8d",
+        "trace.pose_std": "bcffbc68a3bb6aa0",
+        "trace.poses": "87f5e7d518bd22eb",
+        "trace.qpos": "3b328d37bdc70df1",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "81c177335f0b0039",
-        "trace.score": "f0e3706844bb810c",
+        "trace.roles": "46bd58ace25aced6",
+        "trace.score": "beb7f18c649783ad",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "b312a0b3721a5819",
-        "events": "a62d254605fbead5",
-        "role_switches": "{\"blue/1\": 0, \"blue/2\": 0, \"blue/3\": 1, \"blue/4\": 1}",
-        "summary": "d58f0fa0bd69df94"
+        "trace.targets": "40a36a83c1a72b7d",
+        "events": "8a9076a8c33abc8c",
+        "role_switches": "{\"blue/1\": 0, \"blue/2\": 3, \"blue/3\": 2, \"blue/4\": 3}",
+        "summary": "c4d8d20b3ff9960e"
     },
     'global-physics-thread': {
         "qpos": "1a2a6744010f05f9",
@@ -265,40 +274,40 @@ EXPECTED: dict[str, dict[str, str]] = {
         "summary": "44a006beb69f97f2"
     },
     'boxes-camera': {
-        "qpos": "bbced946089d1422",
+        "qpos": "9e845e120665fcac",
         "time": "19.999999999999794",
-        "trace.ball": "f7a9e54fdfcf1d4c",
-        "trace.ball_estimates": "7e625f0f3db2849f",
-        "trace.pose_estimates": "c85432d8c1d03ee2",
-        "trace.pose_std": "fb2dd39acc166c27",
-        "trace.poses": "01d2c734c230cce6",
-        "trace.qpos": "89366ef9991b6253",
+        "trace.ball": "6185d31f4d2e3a4f",
+        "trace.ball_estimates": "509f1100a6315993",
+        "trace.pose_estimates": "facb201fcbacc96e",
+        "trace.pose_std": "323de1373d015b02",
+        "trace.poses": "b678d8a6393b6536",
+        "trace.qpos": "af4e8c1526ea617c",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "ce290a61eca13389",
+        "trace.roles": "7886511e580f1c56",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "011120f10a7e27b1",
-        "events": "bebfc22b6c834aa3",
+        "trace.targets": "17549657ae28deec",
+        "events": "6c570ae0fdc4f236",
         "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 3, \"blue/4\": 3}",
-        "summary": "2d517d22e8d77d53"
+        "summary": "bcd1526e5a3777bd"
     },
     'boxes-camera-physics-thread': {
-        "qpos": "6d5ba748da9996b2",
+        "qpos": "e00badcff6fe673e",
         "time": "19.999999999999794",
-        "trace.ball": "dffb483ca6386f8f",
-        "trace.ball_estimates": "6b484e27a13a6dee",
-        "trace.pose_estimates": "1c714cac0687d1db",
-        "trace.pose_std": "9690bac4d870df05",
-        "trace.poses": "1d8ff49a5aa7456f",
-        "trace.qpos": "1c64083c33f39bbb",
+        "trace.ball": "b01e23783244349f",
+        "trace.ball_estimates": "2610e796890df35b",
+        "trace.pose_estimates": "3f5d754fc537d8fc",
+        "trace.pose_std": "394d2aef26993b70",
+        "trace.poses": "58c2b8705905048f",
+        "trace.qpos": "748062c1ed8e1e51",
         "trace.robots": "164bf0cb3719953c",
-        "trace.roles": "ce5fc248f07491d7",
+        "trace.roles": "1df5406c872df2d9",
         "trace.score": "f0e3706844bb810c",
         "trace.t": "fdbcd88a113aa68f",
-        "trace.targets": "c260f61c6cb967e0",
-        "events": "b6255ff27655ff4d",
+        "trace.targets": "d1105140108ac8cf",
+        "events": "bb72df69382119dc",
         "role_switches": "{\"blue/1\": 0, \"blue/2\": 1, \"blue/3\": 3, \"blue/4\": 3}",
-        "summary": "dc05fa1741677b73"
+        "summary": "1020287fcb89a14a"
     },
     'every-verb': {
         "qpos": "67727014b1e70f13",
