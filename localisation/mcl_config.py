@@ -37,7 +37,7 @@ class MCLConfig:
         still half-explained the percepts (docs/localisation.md, "Kidnap recovery (session 11)").
         Off by default: on (reset_ratio 0.7), the bench's default run (seeds 0-1) found its 2 kidnaps
         in 3.2 / 6.2 s instead of 16.3 / 25.8 s and was within 0.3 m / 15 deg 83.4 % instead of 78.1 %,
-        but open play fell from 83.7 to 82.2 % (N = 2 matches each; the lead decides).
+        but open play fell from 83.7 to 82.2 % (N = 2 matches each), and open play is what counts.
       alpha_slow, alpha_fast: the two averages' weights of a new frame (0 < alpha_slow < alpha_fast
         <= 1); chosen by the sweep in that section.
       reset_ratio: resetting starts when w_fast falls below this share of w_slow (the book: 1). In a
