@@ -103,6 +103,8 @@ class Brain:
       ball_reanchor: under camera localisation, move the own ball belief with each correction of the
         pose estimate (`perception.ball_filter.BallFilter.reanchor`): the ball stays where the camera
         put it relative to the robot.
+      augmented_resetting: under camera localisation, the filter also resets when its frame evidence
+        falls from its usual level (`localisation.mcl_config.MCLConfig.augmented`).
 
     Attributes:
       world_model: its model of its team (`coordination.world_model.WorldModel`): teammates'
@@ -116,7 +118,7 @@ class Brain:
                  camera_model: str = "ers7", localisation: str = "noisy",
                  localisation_rng: np.random.Generator | None = None, active_vision: bool = True,
                  trunk_motion_test: bool = True, landmark_scan: bool = False, ball_reanchor: bool = True,
-                 landmark_variety_s: float = 0.0):
+                 landmark_variety_s: float = 0.0, augmented_resetting: bool = False):
         if not (isinstance(motion_frames, int) and motion_frames >= 1):
             raise ValueError(f"motion_frames={motion_frames!r} must be a positive integer")
         self.team, self.player = team, player
@@ -163,7 +165,8 @@ class Brain:
         self._belief = None
         self.localiser = (SelfLocaliser(team, dims, camera_model, localisation_rng, think_dt, active_vision,
                                         trunk_motion_test=trunk_motion_test, landmark_scan=landmark_scan,
-                                        landmark_variety_s=landmark_variety_s)
+                                        landmark_variety_s=landmark_variety_s,
+                                        augmented_resetting=augmented_resetting)
                           if localisation == "camera" else None)
         # The team ball the head looks at while the robot's own ball is lost, the frames it should have
         # been seen there and was not, and (time, spot) of the last such spot given up.

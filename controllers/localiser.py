@@ -56,16 +56,19 @@ class SelfLocaliser:
       landmark_variety_s: a robot whose frames over this many seconds showed landmarks in one
         direction only (spread less than 45°) glances at one that widens it (`LandmarkGlance`'s
         `variety_s`; 0: off).
+      augmented_resetting: with the default `config`, turn on its Augmented MCL resetting
+        (`MCLConfig.augmented`); a given `config` says for itself.
     """
 
     def __init__(self, team: str, dims: FieldDimensions, camera_model: str = "ers7",
                  rng: np.random.Generator | None = None, think_dt: float = 0.032, active_vision: bool = True,
                  config: MCLConfig | None = None, trunk_motion_test: bool = True, landmark_scan: bool = False,
-                 landmark_variety_s: float = 0.0):
+                 landmark_variety_s: float = 0.0, augmented_resetting: bool = False):
         self.team = team
         self.detector = LandmarkDetector(default_landmark_colours(camera_model), dims=dims)
         landmarks = {lm.name: world_to_team(team, lm.x, lm.y) for lm in self.detector.map.all()}
-        cfg = config or MCLConfig(bounds=(dims.carpet_length / 2, dims.carpet_width / 2))
+        cfg = config or MCLConfig(bounds=(dims.carpet_length / 2, dims.carpet_width / 2),
+                                  augmented=augmented_resetting)
         self.mcl = MonteCarloLocaliser(landmarks, cfg, rng)
         self.odometry = Odometry()
         self.think_dt = think_dt

@@ -128,6 +128,10 @@ class MatchConfig:
       ball_reanchor: with camera localisation, a brain moves its own ball belief with each correction
         of its pose estimate, so the ball stays where its camera put it relative to the robot
         (`perception.ball_filter.BallFilter.reanchor`; docs/camera_model.md, "A ball near the robot").
+      augmented_resetting: with camera localisation, the filter also resets when its frame evidence
+        falls from its usual level (Augmented MCL, `localisation.mcl_config.MCLConfig.augmented`);
+        off by default: it finds kidnapped robots sooner but gains nothing measurable in open play
+        (docs/localisation.md, "Kidnap recovery (session 11)").
     """
 
     minutes: float = 3.0
@@ -155,6 +159,7 @@ class MatchConfig:
     landmark_scan: bool = False
     ball_reanchor: bool = True
     landmark_variety_s: float = 0.0
+    augmented_resetting: bool = False
 
     def __post_init__(self):
         _positive("match.minutes", self.minutes)
@@ -196,6 +201,8 @@ class MatchConfig:
                f"match.landmark_scan={self.landmark_scan!r} must be true or false")
         _check(isinstance(self.ball_reanchor, bool),
                f"match.ball_reanchor={self.ball_reanchor!r} must be true or false")
+        _check(isinstance(self.augmented_resetting, bool),
+               f"match.augmented_resetting={self.augmented_resetting!r} must be true or false")
         _non_negative("match.landmark_variety_s", self.landmark_variety_s)
 
     @property

@@ -38,7 +38,8 @@ def build_brains(config, robots, radio, dims: FieldDimensions,
             localisation=level, localisation_rng=rngs[k] if level == "camera" else None,
             active_vision=mc.active_vision,
             trunk_motion_test=mc.trunk_motion_test, landmark_scan=mc.landmark_scan,
-            ball_reanchor=mc.ball_reanchor, landmark_variety_s=mc.landmark_variety_s))
+            ball_reanchor=mc.ball_reanchor, landmark_variety_s=mc.landmark_variety_s,
+            augmented_resetting=mc.augmented_resetting))
     return brains
 
 

@@ -86,3 +86,25 @@ def test_the_landmark_variety_setting_reaches_every_brain_s_glances_and_is_check
         assert all(len(b.localiser.glancer.names) == len(b.localiser.glancer.landmarks) for b in brains)
     with pytest.raises(cfg.ConfigError, match="landmark_variety_s"):
         cfg.MatchConfig(landmark_variety_s=-1.0)
+
+
+def test_the_augmented_resetting_setting_reaches_every_brain_s_filter_and_is_checked():
+    """`[match] augmented_resetting` turns on each camera-localising brain's Augmented MCL resetting
+    (`MCLConfig.augmented`; off by default); a non-boolean is refused with its name."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from arena.dimensions import DEFAULT_FIELD, Team
+    from switchsim import team
+
+    radio = SimpleNamespace(join=lambda team, player: None)
+    robots = [SimpleNamespace(slot=SimpleNamespace(team=Team.BLUE, player=p)) for p in (1, 2)]
+    assert cfg.MatchConfig().augmented_resetting is False
+    for on in (False, True):
+        config = cfg.Config().replace(match={"perception": "camera", "augmented_resetting": on})
+        rngs = [np.random.default_rng(k) for k in range(len(robots))]
+        brains = team.build_brains(config, robots, radio, DEFAULT_FIELD, rngs)
+        assert [b.localiser.mcl.config.augmented for b in brains] == [on, on]
+    with pytest.raises(cfg.ConfigError, match="augmented_resetting"):
+        cfg.MatchConfig(augmented_resetting="yes")
