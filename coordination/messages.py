@@ -219,14 +219,10 @@ def _relayed_problem(outer: CoordinationMessage, row: object, seen: set[int]) ->
 
 def encode(message: CoordinationMessage) -> bytes:
     """The message as bytes on the wire (floats are rounded to float32)."""
-    ball = message.ball if message.ball is not None else (0.0, 0.0)
     flags = (FLAG_TEAM_BALL if message.team_ball else 0) | (FLAG_RELAYED if message.relayed else 0)
     try:
-        body = _BODY.pack(MAGIC, VERSION, _TEAM_INDEX[message.team], message.sender,
-                          0 if message.role is None else int(message.role),
-                          flags, message.seq, message.send_time,
-                          *message.pose, *ball, message.ball_age, message.ball_confidence, message.ball_distance,
-                          message.pose_std, message.heading_std)
+        body = _BODY.pack(MAGIC, VERSION, _TEAM_INDEX[message.team], message.sender, _role_code(message),
+                          flags, message.seq, message.send_time, *_floats(message))
         if message.relayed:
             body += bytes([len(message.relayed)]) + b"".join(_pack_row(r) for r in message.relayed)
     except (struct.error, OverflowError) as exc:  # A float beyond float32's range.
@@ -234,11 +230,20 @@ def encode(message: CoordinationMessage) -> bytes:
     return body + _CRC.pack(zlib.crc32(body))
 
 
+def _role_code(message: CoordinationMessage) -> int:
+    return 0 if message.role is None else int(message.role)
+
+
+def _floats(message: CoordinationMessage) -> tuple[float, ...]:
+    """The ten float32 fields, in wire order, of a message or a relayed row (no ball: zeros)."""
+    ball = message.ball if message.ball is not None else (0.0, 0.0)
+    return (*message.pose, *ball, message.ball_age, message.ball_confidence, message.ball_distance,
+            message.pose_std, message.heading_std)
+
+
 def _pack_row(row: CoordinationMessage) -> bytes:
-    ball = row.ball if row.ball is not None else (0.0, 0.0)
-    return _ROW.pack(row.sender, 0 if row.role is None else int(row.role), FLAG_TEAM_BALL if row.team_ball else 0,
-                     row.seq, row.send_time, *row.pose, *ball, row.ball_age, row.ball_confidence, row.ball_distance,
-                     row.pose_std, row.heading_std)
+    return _ROW.pack(row.sender, _role_code(row), FLAG_TEAM_BALL if row.team_ball else 0, row.seq, row.send_time,
+                     *_floats(row))
 
 
 def _crc_ok(data: bytes) -> bool:

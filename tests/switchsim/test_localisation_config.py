@@ -45,9 +45,8 @@ def test_the_command_line_flag_overrides_and_a_bad_one_exits_2(tmp_path, capsys)
     assert e.value.code == 2 and "localisation" in capsys.readouterr().err and not out.exists()
 
 
-def test_the_landmark_scan_setting_reaches_every_brain_s_glances():
-    """`[match] landmark_scan` turns the lost robot's whole-pan scan on in each camera-localising brain
-    (`controllers.head.LandmarkGlance.scan`); it is off by default."""
+def _camera_brains(**match) -> list:
+    """Two blue camera-perception brains built as a match builds them, with `match` settings on top."""
     from types import SimpleNamespace
 
     import numpy as np
@@ -57,31 +56,26 @@ def test_the_landmark_scan_setting_reaches_every_brain_s_glances():
 
     radio = SimpleNamespace(join=lambda team, player: None)
     robots = [SimpleNamespace(slot=SimpleNamespace(team=Team.BLUE, player=p)) for p in (1, 2)]
+    config = cfg.Config().replace(match={"perception": "camera", **match})
+    rngs = [np.random.default_rng(k) for k in range(len(robots))]
+    return team.build_brains(config, robots, radio, DEFAULT_FIELD, rngs)
+
+
+def test_the_landmark_scan_setting_reaches_every_brain_s_glances():
+    """`[match] landmark_scan` turns the lost robot's whole-pan scan on in each camera-localising brain
+    (`controllers.head.LandmarkGlance.scan`); it is off by default."""
     assert cfg.MatchConfig().landmark_scan is False
     for scan in (False, True):
-        config = cfg.Config().replace(match={"perception": "camera", "landmark_scan": scan})
-        rngs = [np.random.default_rng(k) for k in range(len(robots))]
-        brains = team.build_brains(config, robots, radio, DEFAULT_FIELD, rngs)
+        brains = _camera_brains(landmark_scan=scan)
         assert [b.localiser.glancer.scan for b in brains] == [scan, scan]
 
 
 def test_the_landmark_variety_setting_reaches_every_brain_s_glances_and_is_checked():
     """`[match] landmark_variety_s` sets each camera-localising brain's `LandmarkGlance.variety_s`
     (0, the default, is off); a negative value is refused with its name."""
-    from types import SimpleNamespace
-
-    import numpy as np
-
-    from arena.dimensions import DEFAULT_FIELD, Team
-    from switchsim import team
-
-    radio = SimpleNamespace(join=lambda team, player: None)
-    robots = [SimpleNamespace(slot=SimpleNamespace(team=Team.BLUE, player=p)) for p in (1, 2)]
     assert cfg.MatchConfig().landmark_variety_s == 0.0
     for seconds in (0.0, 4.0):
-        config = cfg.Config().replace(match={"perception": "camera", "landmark_variety_s": seconds})
-        rngs = [np.random.default_rng(k) for k in range(len(robots))]
-        brains = team.build_brains(config, robots, radio, DEFAULT_FIELD, rngs)
+        brains = _camera_brains(landmark_variety_s=seconds)
         assert [b.localiser.glancer.variety_s for b in brains] == [seconds, seconds]
         assert all(len(b.localiser.glancer.names) == len(b.localiser.glancer.landmarks) for b in brains)
     with pytest.raises(cfg.ConfigError, match="landmark_variety_s"):
@@ -91,20 +85,9 @@ def test_the_landmark_variety_setting_reaches_every_brain_s_glances_and_is_check
 def test_the_augmented_resetting_setting_reaches_every_brain_s_filter_and_is_checked():
     """`[match] augmented_resetting` turns on each camera-localising brain's Augmented MCL resetting
     (`MCLConfig.augmented`; off by default); a non-boolean is refused with its name."""
-    from types import SimpleNamespace
-
-    import numpy as np
-
-    from arena.dimensions import DEFAULT_FIELD, Team
-    from switchsim import team
-
-    radio = SimpleNamespace(join=lambda team, player: None)
-    robots = [SimpleNamespace(slot=SimpleNamespace(team=Team.BLUE, player=p)) for p in (1, 2)]
     assert cfg.MatchConfig().augmented_resetting is False
     for on in (False, True):
-        config = cfg.Config().replace(match={"perception": "camera", "augmented_resetting": on})
-        rngs = [np.random.default_rng(k) for k in range(len(robots))]
-        brains = team.build_brains(config, robots, radio, DEFAULT_FIELD, rngs)
+        brains = _camera_brains(augmented_resetting=on)
         assert [b.localiser.mcl.config.augmented for b in brains] == [on, on]
     with pytest.raises(cfg.ConfigError, match="augmented_resetting"):
         cfg.MatchConfig(augmented_resetting="yes")
